@@ -1,0 +1,173 @@
+//! Stage 1: the camera and its viewing rays.
+//!
+//! A pinhole at the eye `e`. The image plane sits one unit in front of it, along the
+//! viewing direction; `fov_deg` is the full vertical angle it spans. Pixel `(0, 0)` is the
+//! top-left one, `x` grows to the right and `y` downwards.
+
+use crate::math::Vec3;
+use crate::ray::Ray;
+
+/// A pinhole camera: the eye and an orthonormal basis looking from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    /// The eye (view point V of the lecture), where every viewing ray starts.
+    pub eye: Vec3,
+    /// Unit vector from the eye towards `look_at`.
+    pub forward: Vec3,
+    /// Unit vector pointing to the right of the image.
+    pub right: Vec3,
+    /// Unit vector pointing to the top of the image (perpendicular to `forward`).
+    pub up: Vec3,
+    /// Full vertical field of view, degrees.
+    pub fov_deg: f64,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+}
+
+impl Camera {
+    /// The camera at `eye` looking at `look_at`, with `up` giving the image's upward side.
+    ///
+    /// ```text
+    /// forward = normalize(look_at − eye)
+    /// right   = normalize(forward × up)      (right-handed, y up)
+    /// up'     = right × forward
+    /// ```
+    /// Returns `None` when `eye == look_at` or `up` is parallel to the viewing direction
+    /// (the basis would be undefined).
+    #[must_use]
+    pub fn look_at(
+        eye: Vec3,
+        look_at: Vec3,
+        up: Vec3,
+        fov_deg: f64,
+        width: u32,
+        height: u32,
+    ) -> Option<Self> {
+        let forward = (look_at - eye).try_normalize()?;
+        let right = forward.cross(up).try_normalize()?;
+        let up = right.cross(forward);
+        Some(Self {
+            eye,
+            forward,
+            right,
+            up,
+            fov_deg,
+            width,
+            height,
+        })
+    }
+
+    /// The point on the image plane (one unit in front of the eye) for the image position
+    /// `(sx, sy)` in pixel units, where `(x + 0.5, y + 0.5)` is the centre of pixel `(x, y)`.
+    ///
+    /// ```text
+    /// h = tan(fov / 2),  a = width / height
+    /// u = (2·sx / width − 1) · h · a          (right)
+    /// v = (1 − 2·sy / height) · h             (up)
+    /// P = e + forward + u·right + v·up
+    /// ```
+    #[must_use]
+    pub fn image_plane_point(&self, sx: f64, sy: f64) -> Vec3 {
+        let h = (self.fov_deg.to_radians() * 0.5).tan();
+        let aspect = f64::from(self.width) / f64::from(self.height);
+        let u = (2.0 * sx / f64::from(self.width) - 1.0) * h * aspect;
+        let v = (1.0 - 2.0 * sy / f64::from(self.height)) * h;
+        self.eye + self.forward + u * self.right + v * self.up
+    }
+
+    /// The viewing ray through image position `(sx, sy)` (pixel units, see
+    /// [`Camera::image_plane_point`]).
+    ///
+    /// ```text
+    /// d = normalize(P − e)
+    /// ```
+    #[must_use]
+    pub fn viewing_ray(&self, sx: f64, sy: f64) -> Ray {
+        let direction = (self.image_plane_point(sx, sy) - self.eye).normalize();
+        Ray::new(self.eye, direction)
+    }
+}
+
+/// Image positions of the `n × n` regular grid of samples inside pixel `(x, y)`, row by row.
+///
+/// ```text
+/// (x + (i + 0.5)/n,  y + (j + 0.5)/n),   j = 0..n (rows), i = 0..n (columns)
+/// ```
+/// With `n = 1` it is the pixel's centre.
+pub fn sample_grid(x: u32, y: u32, n: u32) -> impl Iterator<Item = (f64, f64)> {
+    let step = 1.0 / f64::from(n);
+    (0..n).flat_map(move |j| {
+        (0..n).map(move |i| {
+            (
+                f64::from(x) + (f64::from(i) + 0.5) * step,
+                f64::from(y) + (f64::from(j) + 0.5) * step,
+            )
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> Camera {
+        Camera::look_at(
+            Vec3::new(0.0, 0.0, -5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            90.0,
+            200,
+            100,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn centre_of_the_image_looks_straight_ahead() {
+        let cam = camera();
+        let ray = cam.viewing_ray(100.0, 50.0);
+        assert!((ray.direction - Vec3::Z).length() < 1e-15);
+    }
+
+    #[test]
+    fn basis_is_right_handed_with_y_up() {
+        // Looking along +z with y up, the image's right is -x in a right-handed frame.
+        let cam = camera();
+        assert!((cam.right - Vec3::NEG_X).length() < 1e-15);
+        assert!((cam.up - Vec3::Y).length() < 1e-15);
+    }
+
+    #[test]
+    fn fov_spans_the_full_vertical_angle() {
+        // fov 90°: the top edge of the image is 45° above the axis.
+        let cam = camera();
+        let top = cam.viewing_ray(100.0, 0.0).direction;
+        assert!((top.angle_between(Vec3::Z).to_degrees() - 45.0).abs() < 1e-12);
+        assert!(
+            top.y > 0.0,
+            "y grows downwards in the image, so row 0 is at the top"
+        );
+        let left = cam.viewing_ray(0.0, 50.0).direction;
+        // The aspect ratio is 2: the left edge is at atan(2) from the axis, on the +x side.
+        assert!((left.angle_between(Vec3::Z) - 2f64.atan()).abs() < 1e-12);
+        assert!(left.x > 0.0);
+    }
+
+    #[test]
+    fn degenerate_bases_are_rejected() {
+        assert!(Camera::look_at(Vec3::ZERO, Vec3::ZERO, Vec3::Y, 40.0, 1, 1).is_none());
+        assert!(Camera::look_at(Vec3::ZERO, Vec3::Y, Vec3::Y, 40.0, 1, 1).is_none());
+    }
+
+    #[test]
+    fn sample_grid_is_the_centre_for_one_and_regular_for_more() {
+        assert_eq!(sample_grid(3, 4, 1).collect::<Vec<_>>(), vec![(3.5, 4.5)]);
+        let grid: Vec<_> = sample_grid(0, 0, 2).collect();
+        assert_eq!(
+            grid,
+            vec![(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)]
+        );
+    }
+}

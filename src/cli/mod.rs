@@ -1,0 +1,192 @@
+//! The command line. One file per subcommand; parsing and printing only, the work is
+//! done by the library.
+
+mod render;
+mod trace;
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::effects::{Effect, Effects};
+use crate::error::{Error, Result};
+use crate::geometry::Kernels;
+use crate::scene::{self, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS};
+use crate::tracer::Tracer;
+
+/// An educational Whitted ray tracer with a ray-tree debugger.
+///
+/// Scenes are JSON files (see scenes/README.md). `render` makes the picture; `trace`
+/// shows every ray one pixel spawned: viewing, shadow, reflection and refraction rays,
+/// where each hit, what it brought back and why each branch stopped.
+#[derive(Debug, Parser)]
+#[command(name = "whitted", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene to a PNG.
+    ///
+    /// Example: whitted render scenes/whitted-1980.json -o whitted-1980.png --stats
+    Render(render::RenderArgs),
+    /// Trace one pixel and print its ray tree.
+    ///
+    /// Example: whitted trace scenes/glass-cube.json --pixel 160,120 --json tree.json
+    Trace(trace::TraceArgs),
+}
+
+/// Options that change how a scene is traced, shared by every subcommand.
+#[derive(Debug, Args)]
+pub struct SceneArgs {
+    /// The scene file (JSON).
+    pub scene: PathBuf,
+    /// Image width in pixels (overrides the scene's camera.width).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height in pixels (overrides the scene's camera.height).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Antialiasing: shoot an N×N grid of viewing rays per pixel and average them.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub samples: u32,
+    /// Deepest ray traced; the viewing ray has depth 1 (overrides the scene's max_depth).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_DEPTH_LIMIT)))]
+    pub max_depth: Option<u32>,
+    /// Rays whose weight falls below this are not traced (overrides min_weight).
+    #[arg(long, value_parser = parse_weight)]
+    pub min_weight: Option<f64>,
+    /// Only simulate these effects (comma-separated: shadows,reflection,refraction,textures,
+    /// or "none"). Can only narrow what the scene calls for.
+    #[arg(long, value_parser = parse_effects)]
+    pub effects: Option<Effects>,
+    /// Intersection kernels: robust (default) or naive (the lecture's formulas with a
+    /// fixed epsilon, to see what goes wrong).
+    #[arg(long, value_enum, default_value_t = Kernels::Robust)]
+    pub kernels: Kernels,
+    /// Allow images larger than the default limit of 4096×4096 pixels.
+    #[arg(long)]
+    pub max_pixels: Option<u64>,
+}
+
+pub(crate) fn parse_pixel(text: &str) -> std::result::Result<(u32, u32), String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    match parts.as_slice() {
+        [x, y] => match (x.parse(), y.parse()) {
+            (Ok(x), Ok(y)) => Ok((x, y)),
+            _ => Err(format!(
+                "\"{text}\" is not a pixel; expected X,Y with whole numbers ≥ 0, e.g. 160,120"
+            )),
+        },
+        _ => Err(format!(
+            "\"{text}\" is not a pixel; expected X,Y, e.g. 160,120"
+        )),
+    }
+}
+
+pub(crate) fn parse_region(text: &str) -> std::result::Result<(u32, u32, u32, u32), String> {
+    let numbers: std::result::Result<Vec<u32>, _> =
+        text.split(',').map(|p| p.trim().parse::<u32>()).collect();
+    match numbers.as_deref() {
+        Ok([x0, y0, x1, y1]) if x0 <= x1 && y0 <= y1 => Ok((*x0, *y0, *x1, *y1)),
+        Ok([_, _, _, _]) => Err(format!("\"{text}\": expected X0 ≤ X1 and Y0 ≤ Y1")),
+        _ => Err(format!(
+            "\"{text}\" is not a region; expected X0,Y0,X1,Y1, e.g. 10,10,20,20"
+        )),
+    }
+}
+
+fn parse_weight(text: &str) -> std::result::Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(w) if (0.0..=1.0).contains(&w) => Ok(w),
+        _ => Err(format!(
+            "\"{text}\" is not a weight; expected a number from 0 to 1"
+        )),
+    }
+}
+
+fn parse_effects(text: &str) -> std::result::Result<Effects, String> {
+    if text.trim() == "none" {
+        return Ok(Effects::NONE);
+    }
+    text.split(',')
+        .map(|name| {
+            let name = name.trim();
+            Effect::ALL.into_iter().find(|e| e.name() == name).ok_or_else(|| {
+                format!("unknown effect \"{name}\"; expected shadows, reflection, refraction, textures or none")
+            })
+        })
+        .collect()
+}
+
+impl SceneArgs {
+    /// Loads the scene and applies the command line's overrides.
+    ///
+    /// # Errors
+    /// Scene errors from [`scene::load`]; [`Error::Usage`] for an image over the size limit.
+    pub fn load(&self) -> Result<Scene> {
+        let mut scene = scene::load(&self.scene)?;
+        let width = self.width.unwrap_or(scene.camera.width);
+        let height = self.height.unwrap_or(scene.camera.height);
+        if width == 0 || height == 0 {
+            return Err(Error::Usage(format!(
+                "the image must be at least 1×1 pixels, not {width}×{height}"
+            )));
+        }
+        let limit = self.max_pixels.unwrap_or(MAX_PIXELS);
+        if u64::from(width) * u64::from(height) > limit {
+            return Err(Error::Usage(format!(
+                "{width}×{height} is {} pixels, over the limit of {limit}; pass --max-pixels to allow it",
+                u64::from(width) * u64::from(height)
+            )));
+        }
+        scene = scene.with_size(width, height);
+        if let Some(depth) = self.max_depth {
+            scene.max_depth = depth;
+        }
+        if let Some(weight) = self.min_weight {
+            scene.min_weight = weight;
+        }
+        if let Some(allowed) = self.effects {
+            scene.effects = scene.effects.narrowed(allowed);
+        }
+        Ok(scene)
+    }
+
+    /// The tracer for a loaded scene.
+    #[must_use]
+    pub fn tracer<'s>(&self, scene: &'s Scene) -> Tracer<'s> {
+        Tracer {
+            scene,
+            kernels: self.kernels,
+            samples: self.samples,
+        }
+    }
+}
+
+pub(crate) fn check_pixel(scene: &Scene, (x, y): (u32, u32)) -> Result<()> {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    if x >= w || y >= h {
+        return Err(Error::Usage(format!(
+            "pixel {x},{y} is outside the {w}×{h} image; x must be 0..={} and y 0..={}",
+            w - 1,
+            h - 1
+        )));
+    }
+    Ok(())
+}
+
+/// Runs a parsed command line.
+///
+/// # Errors
+/// Whatever the command met; `main` prints it.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Render(args) => render::run(&args),
+        Command::Trace(args) => trace::run(&args),
+    }
+}

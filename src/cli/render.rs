@@ -1,0 +1,237 @@
+//! `whitted render`: the whole image, with statistics and the trees of chosen pixels.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use serde::Serialize;
+
+use super::{check_pixel, parse_pixel, parse_region, SceneArgs};
+use crate::effects::Effect;
+use crate::error::{Error, Result};
+use crate::geometry::Kernels;
+use crate::output;
+use crate::recorder::NoRecorder;
+use crate::render::{render, trace_pixels, RenderOptions};
+use crate::stats::Stats;
+
+/// `whitted render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Scene and tracing options.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The PNG to write (default: the scene's name with .png, in the current folder).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Worker threads (default: all cores). The image is the same for any count.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print render statistics: rays by kind, intersection tests, terminations, effects.
+    #[arg(long)]
+    pub stats: bool,
+    /// Write the statistics as JSON to this file.
+    #[arg(long)]
+    pub stats_json: Option<PathBuf>,
+    /// Store the PNG through the sRGB curve instead of linear values.
+    #[arg(long)]
+    pub srgb: bool,
+    /// Also record the ray tree of this pixel (repeatable): X,Y from the top-left.
+    #[arg(long = "trace", value_parser = parse_pixel)]
+    pub trace: Vec<(u32, u32)>,
+    /// Write the trees of the --trace pixels as JSON (an array) to this file.
+    #[arg(long)]
+    pub tree_json: Option<PathBuf>,
+    /// Record the tree of every pixel in the rectangle X0,Y0,X1,Y1 (inclusive).
+    #[arg(long, value_parser = parse_region)]
+    pub trace_region: Option<(u32, u32, u32, u32)>,
+    /// Write the --trace-region trees as JSON Lines (one pixel per line) to this file.
+    #[arg(long)]
+    pub tree_jsonl: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct Timing {
+    load: f64,
+    trace: f64,
+    write: f64,
+}
+
+#[derive(Serialize)]
+struct EffectOff {
+    effect: &'static str,
+    reason: String,
+}
+
+#[derive(Serialize)]
+struct StatsReport {
+    #[serde(flatten)]
+    stats: Stats,
+    effects: Vec<&'static str>,
+    effects_off: Vec<EffectOff>,
+    image: [u32; 2],
+    samples: u32,
+    kernels: Kernels,
+    time_s: Timing,
+}
+
+fn default_output(scene: &Path) -> PathBuf {
+    let stem = scene
+        .file_stem()
+        .map_or_else(|| "render".into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from(format!("{stem}.png"))
+}
+
+/// Runs `whitted render`.
+///
+/// # Errors
+/// Bad scenes, pixels outside the image, outputs that cannot be written.
+pub fn run(args: &RenderArgs) -> Result<()> {
+    let started = Instant::now();
+    let scene = args.scene.load()?;
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.scene.scene));
+    // Check every request before the (possibly long) render, so that a mistake costs nothing.
+    for &pixel in &args.trace {
+        check_pixel(&scene, pixel)?;
+    }
+    if let Some((x0, y0, x1, y1)) = args.trace_region {
+        check_pixel(&scene, (x0, y0))?;
+        check_pixel(&scene, (x1, y1))?;
+        if args.tree_jsonl.is_none() {
+            return Err(Error::Usage(
+                "--trace-region needs --tree-jsonl FILE to write the trees to".into(),
+            ));
+        }
+    }
+    if args.tree_json.is_some() && args.trace.is_empty() {
+        return Err(Error::Usage(
+            "--tree-json needs at least one --trace X,Y".into(),
+        ));
+    }
+    for path in [
+        Some(&output),
+        args.stats_json.as_ref(),
+        args.tree_json.as_ref(),
+        args.tree_jsonl.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        output::atomic::check_writable(path)?;
+    }
+    let loaded = Instant::now();
+
+    let tracer = args.scene.tracer(&scene);
+    let options = RenderOptions {
+        threads: args.threads,
+        progress: true,
+    };
+    let want_stats = args.stats || args.stats_json.is_some();
+    let (image, stats) = if want_stats {
+        render::<Stats>(&tracer, options)?
+    } else {
+        let (image, NoRecorder) = render::<NoRecorder>(&tracer, options)?;
+        (image, Stats::default())
+    };
+    let traced = Instant::now();
+
+    output::png::write_png(&image, &output, args.srgb)?;
+    if !args.trace.is_empty() {
+        let trees = trace_pixels(&tracer, &args.trace);
+        if let Some(path) = &args.tree_json {
+            output::atomic::write_atomic(path, output::json::to_pretty(&trees)?.as_bytes())?;
+        } else {
+            for tree in &trees {
+                print!("{}", output::text::tree_text(tree));
+            }
+        }
+    }
+    if let (Some((x0, y0, x1, y1)), Some(path)) = (args.trace_region, &args.tree_jsonl) {
+        let pixels: Vec<(u32, u32)> = (y0..=y1)
+            .flat_map(|y| (x0..=x1).map(move |x| (x, y)))
+            .collect();
+        let trees = trace_pixels(&tracer, &pixels);
+        output::atomic::write_atomic(path, output::json::to_json_lines(&trees)?.as_bytes())?;
+    }
+    let written = Instant::now();
+
+    if want_stats {
+        let report = StatsReport {
+            stats,
+            effects: scene.effects.active.iter().map(Effect::name).collect(),
+            effects_off: scene
+                .effects
+                .off
+                .iter()
+                .map(|(e, why)| EffectOff {
+                    effect: e.name(),
+                    reason: why.to_string(),
+                })
+                .collect(),
+            image: [image.width, image.height],
+            samples: tracer.samples,
+            kernels: tracer.kernels,
+            time_s: Timing {
+                load: (loaded - started).as_secs_f64(),
+                trace: (traced - loaded).as_secs_f64(),
+                write: (written - traced).as_secs_f64(),
+            },
+        };
+        if args.stats {
+            print!("{}", stats_text(&report));
+        }
+        if let Some(path) = &args.stats_json {
+            output::atomic::write_atomic(path, output::json::to_pretty(&report)?.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+fn stats_text(report: &StatsReport) -> String {
+    let s = &report.stats;
+    let mut lines = vec![
+        format!("image           {}×{}, {} sample(s) per pixel, {:?} kernels", report.image[0], report.image[1], report.samples * report.samples, report.kernels),
+        format!(
+            "rays            {} viewing, {} shadow, {} reflection, {} refraction ({} in all)",
+            s.rays.viewing,
+            s.rays.shadow,
+            s.rays.reflection,
+            s.rays.refraction,
+            s.rays.total()
+        ),
+        format!("tests           {} ray-object intersection tests", s.intersection_tests),
+        format!(
+            "shadow rays     {} lit, {} blocked, {} filtered",
+            s.shadow_rays.lit, s.shadow_rays.blocked, s.shadow_rays.filtered
+        ),
+        format!(
+            "terminated      {} missed, {} below min_weight, {} at max_depth, {} total internal reflection, {} effect off",
+            s.terminated.missed,
+            s.terminated.below_min_weight,
+            s.terminated.max_depth,
+            s.terminated.total_internal_reflection,
+            s.terminated.effect_off
+        ),
+        format!("deepest ray     depth {}", s.max_depth_reached),
+    ];
+    let on = if report.effects.is_empty() {
+        "none".to_string()
+    } else {
+        report.effects.join(", ")
+    };
+    lines.push(format!("effects         {on}"));
+    for off in &report.effects_off {
+        lines.push(format!(
+            "                {} off: {}",
+            off.effect, off.reason
+        ));
+    }
+    lines.push(format!(
+        "time            load {:.3} s, trace {:.3} s, write {:.3} s",
+        report.time_s.load, report.time_s.trace, report.time_s.write
+    ));
+    lines.join("\n") + "\n"
+}

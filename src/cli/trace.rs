@@ -1,0 +1,44 @@
+//! `whitted trace`: one pixel's ray tree, as text, JSON and SVG.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{check_pixel, parse_pixel, SceneArgs};
+use crate::error::Result;
+use crate::output;
+use crate::render::trace_pixels;
+
+/// `whitted trace`.
+#[derive(Debug, Args)]
+pub struct TraceArgs {
+    /// Scene and tracing options.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The pixel to trace: X,Y from the top-left (0,0).
+    #[arg(long, value_parser = parse_pixel)]
+    pub pixel: (u32, u32),
+    /// Write the tree as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// Runs `whitted trace`.
+///
+/// # Errors
+/// Bad scenes, a pixel outside the image, outputs that cannot be written.
+pub fn run(args: &TraceArgs) -> Result<()> {
+    let scene = args.scene.load()?;
+    check_pixel(&scene, args.pixel)?;
+    if let Some(path) = &args.json {
+        output::atomic::check_writable(path)?;
+    }
+    let tracer = args.scene.tracer(&scene);
+    let trees = trace_pixels(&tracer, &[args.pixel]);
+    let tree = &trees[0];
+    print!("{}", output::text::tree_text(tree));
+    if let Some(path) = &args.json {
+        output::atomic::write_atomic(path, output::json::to_pretty(tree)?.as_bytes())?;
+    }
+    Ok(())
+}

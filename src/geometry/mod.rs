@@ -1,0 +1,251 @@
+//! Stage 2: intersection. One file per primitive; this module picks the closest hit.
+//!
+//! Finding the hit is split in two, as pbrt does: the per-primitive test returns only
+//! `t` and what is needed to rebuild the point ([`ShapeHit`]); the full [`SurfacePoint`]
+//! (point, error bound, normal) is computed once, for the closest hit only.
+
+pub mod polygon;
+pub mod sphere;
+
+use serde::Serialize;
+
+use crate::math::{offset_ray_origin, Vec2, Vec3};
+use crate::ray::Ray;
+
+pub use polygon::{
+    intersect_polygon, intersect_polygon_naive, intersect_triangle, Polygon, PolygonError,
+};
+pub use sphere::{intersect_sphere, intersect_sphere_naive, Sphere, SphereQuadratic};
+
+/// Which intersection and ray-spawning kernels the tracer uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Kernels {
+    /// Numerically careful: Hearn–Baker sphere test with stable roots, watertight polygon
+    /// test, secondary rays spawned past the hit point's rounding-error bound.
+    #[default]
+    Robust,
+    /// The lecture's formulas as printed, with a fixed epsilon (t > 1e-4) to keep
+    /// secondary rays from re-hitting the surface they start on.
+    Naive,
+}
+
+/// The fixed epsilon of the naive kernels: hits closer than this are ignored.
+pub const NAIVE_T_MIN: f64 = 1e-4;
+
+/// A primitive's geometry.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A sphere.
+    Sphere(Sphere),
+    /// A planar convex polygon.
+    Polygon(Polygon),
+}
+
+/// The result of one ray-primitive test: how far, and where on the primitive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeHit {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// For polygons: the fan triangle and barycentric weights of the hit (robust test only).
+    pub fan: Option<(usize, [f64; 3])>,
+}
+
+/// Everything about a hit point that shading and spawning need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The hit point `p`.
+    pub point: Vec3,
+    /// Componentwise bound on the rounding error of `point`.
+    pub error: Vec3,
+    /// Unit geometric normal pointing out of the object's front (outward for a sphere).
+    pub outward_normal: Vec3,
+}
+
+impl SurfacePoint {
+    /// The start of a secondary ray leaving this point along `direction`.
+    ///
+    /// Robust kernels move it past the point's rounding-error bound, to the side of the
+    /// surface that `direction` leaves on ([`offset_ray_origin`]); naive kernels start on
+    /// the point itself and rely on [`NAIVE_T_MIN`].
+    #[must_use]
+    pub fn spawn_origin(&self, direction: Vec3, kernels: Kernels) -> Vec3 {
+        match kernels {
+            Kernels::Robust => {
+                offset_ray_origin(self.point, self.error, self.outward_normal, direction)
+            }
+            Kernels::Naive => self.point,
+        }
+    }
+}
+
+impl Shape {
+    /// The ray's closest hit with this shape in `(0, t_max)`.
+    #[must_use]
+    pub fn intersect(&self, ray: &Ray, t_max: f64, kernels: Kernels) -> Option<ShapeHit> {
+        match (self, kernels) {
+            (Self::Sphere(s), Kernels::Robust) => {
+                intersect_sphere(ray, s, t_max).map(|t| ShapeHit { t, fan: None })
+            }
+            (Self::Sphere(s), Kernels::Naive) => intersect_sphere_naive(ray, s, NAIVE_T_MIN, t_max)
+                .map(|t| ShapeHit { t, fan: None }),
+            (Self::Polygon(p), Kernels::Robust) => {
+                intersect_polygon(ray, p, t_max).map(|h| ShapeHit {
+                    t: h.t,
+                    fan: Some((h.fan, h.barycentric)),
+                })
+            }
+            (Self::Polygon(p), Kernels::Naive) => {
+                intersect_polygon_naive(ray, p, NAIVE_T_MIN, t_max)
+                    .map(|t| ShapeHit { t, fan: None })
+            }
+        }
+    }
+
+    /// Calls `crossing(t)` for every point where the ray crosses this shape's surface in
+    /// `(0, t_max)`: both roots of a sphere, the one hit of a polygon. Shadow rays use it
+    /// to filter light through every transparent surface on their way.
+    pub fn crossings(
+        &self,
+        ray: &Ray,
+        t_max: f64,
+        kernels: Kernels,
+        mut crossing: impl FnMut(f64),
+    ) {
+        match (self, kernels) {
+            (Self::Sphere(s), Kernels::Robust) => {
+                if let Some((t0, t1)) = sphere::sphere_roots(ray, s) {
+                    let t_min = sphere::sphere_t_min(ray, s);
+                    for t in [t0, t1] {
+                        if t > t_min && t < t_max {
+                            crossing(t);
+                        }
+                    }
+                }
+            }
+            (Self::Sphere(s), Kernels::Naive) => {
+                if let Some((t0, t1)) = sphere::sphere_roots_naive(ray, s) {
+                    for t in [t0, t1] {
+                        if t > NAIVE_T_MIN && t < t_max {
+                            crossing(t);
+                        }
+                    }
+                }
+            }
+            (Self::Polygon(_), _) => {
+                if let Some(hit) = self.intersect(ray, t_max, kernels) {
+                    crossing(hit.t);
+                }
+            }
+        }
+    }
+
+    /// The full surface point for a hit that [`Shape::intersect`] returned.
+    #[must_use]
+    pub fn surface_point(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
+        match self {
+            Self::Sphere(s) => {
+                let (point, error) = sphere::sphere_hit_point(ray, s, hit.t);
+                SurfacePoint {
+                    point,
+                    error,
+                    outward_normal: sphere::sphere_normal(s, point),
+                }
+            }
+            Self::Polygon(p) => {
+                let (point, error) = match hit.fan {
+                    Some((fan, b)) => polygon::polygon_hit_point(p, fan, b),
+                    None => (ray.at(hit.t), Vec3::ZERO),
+                };
+                SurfacePoint {
+                    point,
+                    error,
+                    outward_normal: p.normal,
+                }
+            }
+        }
+    }
+
+    /// Texture coordinates of a surface point.
+    ///
+    /// Sphere (latitude/longitude), from the unit outward normal `n`:
+    /// ```text
+    /// u = φ / 2π,  φ = atan2(nz, nx) in [0, 2π)          (around the y axis)
+    /// v = θ / π,   θ = acos(ny)                           (0 at the top, 1 at the bottom)
+    /// ```
+    /// Polygon: the per-vertex `uv`, interpolated with the barycentric weights; without
+    /// them, planar coordinates in scene units, `u = (p − p0) · û`, `v = (p − p0) · v̂`, with
+    /// `û` along the first edge and `v̂ = n × û`.
+    #[must_use]
+    pub fn uv(&self, hit: &ShapeHit, surface: &SurfacePoint) -> Vec2 {
+        match self {
+            Self::Sphere(_) => {
+                let n = surface.outward_normal;
+                let phi = n.z.atan2(n.x).rem_euclid(std::f64::consts::TAU);
+                let theta = n.y.clamp(-1.0, 1.0).acos();
+                Vec2::new(phi / std::f64::consts::TAU, theta / std::f64::consts::PI)
+            }
+            Self::Polygon(p) => match &p.uvs {
+                Some(uvs) => {
+                    let (fan, b) = hit
+                        .fan
+                        .unwrap_or_else(|| polygon::fan_barycentric(p, surface.point));
+                    b[0] * uvs[0] + b[1] * uvs[fan + 1] + b[2] * uvs[fan + 2]
+                }
+                None => {
+                    let relative = surface.point - p.vertices[0];
+                    Vec2::new(relative.dot(p.u_axis), relative.dot(p.v_axis))
+                }
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_uv_poles_and_seam() {
+        let shape = Shape::Sphere(Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+        });
+        let hit = ShapeHit { t: 1.0, fan: None };
+        let at = |n: Vec3| {
+            shape.uv(
+                &hit,
+                &SurfacePoint {
+                    point: n,
+                    error: Vec3::ZERO,
+                    outward_normal: n,
+                },
+            )
+        };
+        assert_eq!(at(Vec3::Y).y, 0.0);
+        assert_eq!(at(Vec3::NEG_Y).y, 1.0);
+        assert_eq!(at(Vec3::X), Vec2::new(0.0, 0.5));
+        assert!((at(Vec3::Z).x - 0.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn sphere_crossings_are_both_roots() {
+        let shape = Shape::Sphere(Sphere {
+            center: Vec3::new(0.0, 0.0, 5.0),
+            radius: 1.0,
+        });
+        let mut ts = Vec::new();
+        shape.crossings(
+            &Ray::new(Vec3::ZERO, Vec3::Z),
+            100.0,
+            Kernels::Robust,
+            |t| ts.push(t),
+        );
+        assert_eq!(ts, vec![4.0, 6.0]);
+        ts.clear();
+        shape.crossings(&Ray::new(Vec3::ZERO, Vec3::Z), 5.0, Kernels::Robust, |t| {
+            ts.push(t)
+        });
+        assert_eq!(ts, vec![4.0]);
+    }
+}

@@ -1,0 +1,472 @@
+//! Stage 2b: ray-polygon intersection (slides 16-19).
+//!
+//! The lecture intersects the ray with the polygon's plane, `t = ((p0 − e)·n)/(d·n)`, then
+//! keeps the point if it lies on the inner side of every edge, `(pt − pi)·qi ≥ 0` with
+//! `qi = n × (pi+1 − pi)`. That is [`intersect_polygon_naive`]. Two neighbouring polygons
+//! evaluate their shared edge with different planes and rounding, so a ray aimed at the edge
+//! can slip between them. [`intersect_polygon`] splits the convex polygon into the fan of
+//! triangles `(p0, pi, pi+1)` and tests each with the watertight algorithm of Woop, Benthin
+//! and Wald (JCGT 2013), which evaluates a shared edge identically from both sides: no cracks,
+//! and no epsilon anywhere (a polygon of any size is hit).
+
+use std::fmt;
+
+use crate::math::{gamma, max_axis, permute, Vec2, Vec3};
+use crate::ray::Ray;
+
+/// A planar convex polygon. Its front is the side from which the vertices run
+/// counter-clockwise; `normal` points out of the front.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polygon {
+    /// The vertices `p0, p1, …, pN−1`, counter-clockwise seen from the front.
+    pub vertices: Vec<Vec3>,
+    /// Optional texture coordinates, one per vertex.
+    pub uvs: Option<Vec<Vec2>>,
+    /// Unit outward normal, the direction of `(p1 − p0) × (p2 − p0)`.
+    pub normal: Vec3,
+    /// Unit vector along the first edge: the `u` axis of planar texture coordinates.
+    pub u_axis: Vec3,
+    /// `normal × u_axis`: the `v` axis of planar texture coordinates.
+    pub v_axis: Vec3,
+}
+
+/// Why a list of vertices does not make a polygon the tracer can use.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PolygonError {
+    /// Fewer than three vertices.
+    TooFewVertices(usize),
+    /// Vertex `index` equals the one before it.
+    RepeatedVertex(usize),
+    /// The vertices are (nearly) collinear: the polygon has no area and no normal.
+    Degenerate,
+    /// Vertex `index` lies off the plane of the others by `distance` (limit `limit`).
+    NotPlanar {
+        /// The vertex.
+        index: usize,
+        /// Its distance from the plane.
+        distance: f64,
+        /// The largest distance allowed.
+        limit: f64,
+    },
+    /// The turn at vertex `index` goes clockwise: the polygon is not convex (or not
+    /// counter-clockwise around its normal).
+    NotConvex(usize),
+    /// `uv` lists a different number of entries than `vertices`.
+    UvCount {
+        /// Number of vertices.
+        vertices: usize,
+        /// Number of `uv` entries.
+        uvs: usize,
+    },
+}
+
+impl fmt::Display for PolygonError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::TooFewVertices(n) => write!(f, "a polygon needs at least 3 vertices, found {n}"),
+            Self::RepeatedVertex(i) => write!(f, "vertex {i} repeats the vertex before it"),
+            Self::Degenerate => write!(f, "the vertices are collinear: the polygon has no area"),
+            Self::NotPlanar {
+                index,
+                distance,
+                limit,
+            } => {
+                write!(f, "vertex {index} is {distance:.3e} off the polygon's plane (at most {limit:.3e} allowed)")
+            }
+            Self::NotConvex(i) => write!(
+                f,
+                "the polygon is not convex at vertex {i} (the turn there is clockwise)"
+            ),
+            Self::UvCount { vertices, uvs } => {
+                write!(f, "{uvs} uv entries for {vertices} vertices")
+            }
+        }
+    }
+}
+
+/// Relative tolerance of the planarity and collinearity checks, as a fraction of the
+/// polygon's size.
+pub const PLANARITY_TOLERANCE: f64 = 1e-6;
+
+impl Polygon {
+    /// Checks and prepares a convex polygon.
+    ///
+    /// The normal is Newell's (the sum of the cross products of consecutive vertices
+    /// about their centroid): for a planar convex polygon it has the direction of the
+    /// lecture's `(p1 − p0) × (p2 − p0)`, and it stays accurate when the first three
+    /// vertices are nearly collinear.
+    ///
+    /// # Errors
+    /// A [`PolygonError`] when there are fewer than 3 vertices, one repeats its
+    /// predecessor, they have no area, lie off one plane by more than
+    /// [`PLANARITY_TOLERANCE`] of the polygon's size, or do not turn counter-clockwise
+    /// at every vertex.
+    pub fn new(vertices: Vec<Vec3>, uvs: Option<Vec<Vec2>>) -> Result<Self, PolygonError> {
+        let n = vertices.len();
+        if n < 3 {
+            return Err(PolygonError::TooFewVertices(n));
+        }
+        if let Some(uvs) = &uvs {
+            if uvs.len() != n {
+                return Err(PolygonError::UvCount {
+                    vertices: n,
+                    uvs: uvs.len(),
+                });
+            }
+        }
+        for i in 0..n {
+            if vertices[i] == vertices[(i + n - 1) % n] {
+                return Err(PolygonError::RepeatedVertex(i));
+            }
+        }
+        let centroid = vertices.iter().copied().sum::<Vec3>() / n as f64;
+        let extent = vertices
+            .iter()
+            .map(|v| (*v - centroid).length())
+            .fold(0.0, f64::max);
+        let twice_area_normal: Vec3 = (0..n)
+            .map(|i| (vertices[i] - centroid).cross(vertices[(i + 1) % n] - centroid))
+            .sum();
+        let twice_area = twice_area_normal.length();
+        // Written so that a NaN area is rejected too.
+        if twice_area.is_nan() || twice_area <= PLANARITY_TOLERANCE * extent * extent {
+            return Err(PolygonError::Degenerate);
+        }
+        let normal = twice_area_normal / twice_area;
+        let limit = PLANARITY_TOLERANCE * extent;
+        for (index, v) in vertices.iter().enumerate() {
+            let distance = (*v - centroid).dot(normal).abs();
+            if distance > limit {
+                return Err(PolygonError::NotPlanar {
+                    index,
+                    distance,
+                    limit,
+                });
+            }
+        }
+        for i in 0..n {
+            let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
+            let (e1, e2) = (b - a, c - b);
+            if e1.cross(e2).dot(normal) < -PLANARITY_TOLERANCE * e1.length() * e2.length() {
+                return Err(PolygonError::NotConvex((i + 1) % n));
+            }
+        }
+        let u_axis = (vertices[1] - vertices[0]).normalize();
+        let v_axis = normal.cross(u_axis);
+        Ok(Self {
+            vertices,
+            uvs,
+            normal,
+            u_axis,
+            v_axis,
+        })
+    }
+
+    /// The lecture's plane normal `n = (p1 − p0) × (p2 − p0)` (not normalised).
+    #[must_use]
+    pub fn lecture_normal(&self) -> Vec3 {
+        (self.vertices[1] - self.vertices[0]).cross(self.vertices[2] - self.vertices[0])
+    }
+
+    /// The fan triangle `(p0, pk+1, pk+2)`.
+    #[must_use]
+    pub fn fan_triangle(&self, k: usize) -> [Vec3; 3] {
+        [self.vertices[0], self.vertices[k + 1], self.vertices[k + 2]]
+    }
+
+    /// Number of fan triangles, `N − 2`.
+    #[must_use]
+    pub fn fan_len(&self) -> usize {
+        self.vertices.len() - 2
+    }
+}
+
+/// Where a ray hits a triangle: the distance and the barycentric coordinates of the point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleHit {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// Barycentric weights of the three vertices: `p = b0 p0 + b1 p1 + b2 p2`.
+    pub barycentric: [f64; 3],
+}
+
+/// Watertight ray-triangle intersection (Woop, Benthin and Wald 2013; pbrt-v4 `Triangle`).
+///
+/// ```text
+/// 1. translate the vertices by −e and permute axes so that d's largest component is z
+/// 2. shear so that the ray becomes the +z axis:  x' = x − (dx/dz) z,  y' = y − (dy/dz) z
+/// 3. 2D edge functions  e0 = x1 y2 − y1 x2,  e1 = x2 y0 − y2 x0,  e2 = x0 y1 − y0 x1
+///    the ray passes inside when all three have the same sign (0 counts as inside)
+/// 4. t = (e0 z0 + e1 z1 + e2 z2) / (e0 + e1 + e2)
+/// ```
+/// A shared edge is computed from the same two vertices in both triangles, so its edge
+/// function has exactly opposite signs: a ray on the edge hits one of them (or both).
+/// Both windings are accepted. `None` for a miss, a degenerate triangle, or a `t` that
+/// cannot be told from zero given the rounding error of the computation (pbrt's δt bound).
+#[must_use]
+pub fn intersect_triangle(ray: &Ray, triangle: [Vec3; 3], t_max: f64) -> Option<TriangleHit> {
+    // Step 1: a frame where the ray starts at the origin and runs mostly along +z.
+    let kz = max_axis(ray.direction);
+    let kx = (kz + 1) % 3;
+    let ky = (kx + 1) % 3;
+    let d = permute(ray.direction, kx, ky, kz);
+    let mut p0 = permute(triangle[0] - ray.origin, kx, ky, kz);
+    let mut p1 = permute(triangle[1] - ray.origin, kx, ky, kz);
+    let mut p2 = permute(triangle[2] - ray.origin, kx, ky, kz);
+
+    // Step 2: shear the ray onto the z axis.
+    let shear_x = -d.x / d.z;
+    let shear_y = -d.y / d.z;
+    let shear_z = 1.0 / d.z;
+    for p in [&mut p0, &mut p1, &mut p2] {
+        p.x += shear_x * p.z;
+        p.y += shear_y * p.z;
+    }
+
+    // Step 3: edge functions; plain products, so that opposite edges are exact negatives.
+    let e0 = p1.x * p2.y - p1.y * p2.x;
+    let e1 = p2.x * p0.y - p2.y * p0.x;
+    let e2 = p0.x * p1.y - p0.y * p1.x;
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return None;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 {
+        return None;
+    }
+
+    // Step 4: the scaled distance, compared before dividing.
+    p0.z *= shear_z;
+    p1.z *= shear_z;
+    p2.z *= shear_z;
+    let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
+    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        return None;
+    }
+    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+
+    // A conservative bound on t's rounding error: a t below it may really be ≤ 0.
+    let max_z = Vec3::new(p0.z, p1.z, p2.z).abs().max_element();
+    let max_x = Vec3::new(p0.x, p1.x, p2.x).abs().max_element();
+    let max_y = Vec3::new(p0.y, p1.y, p2.y).abs().max_element();
+    let delta_z = gamma(3) * max_z;
+    let delta_x = gamma(5) * (max_x + max_z);
+    let delta_y = gamma(5) * (max_y + max_z);
+    let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+    let max_e = Vec3::new(e0, e1, e2).abs().max_element();
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv_det.abs();
+    if t <= delta_t {
+        return None;
+    }
+    Some(TriangleHit {
+        t,
+        barycentric: [e0 * inv_det, e1 * inv_det, e2 * inv_det],
+    })
+}
+
+/// Where a ray hits a polygon: the distance, which fan triangle, and the barycentric
+/// coordinates within it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PolygonHit {
+    /// Ray parameter of the hit.
+    pub t: f64,
+    /// Index `k` of the fan triangle `(p0, pk+1, pk+2)` that was hit.
+    pub fan: usize,
+    /// Barycentric weights within that triangle.
+    pub barycentric: [f64; 3],
+}
+
+/// The ray's closest hit with a convex polygon, robust form: the watertight test on each
+/// fan triangle (see [`intersect_triangle`]).
+#[must_use]
+pub fn intersect_polygon(ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<PolygonHit> {
+    let mut best: Option<PolygonHit> = None;
+    for fan in 0..polygon.fan_len() {
+        let limit = best.map_or(t_max, |b| b.t);
+        if let Some(hit) = intersect_triangle(ray, polygon.fan_triangle(fan), limit) {
+            best = Some(PolygonHit {
+                t: hit.t,
+                fan,
+                barycentric: hit.barycentric,
+            });
+        }
+    }
+    best
+}
+
+/// The smallest `|d · n|` that the naive polygon test accepts: a fixed epsilon, as
+/// textbook code has it (it rejects every polygon whose area is below about 1e-6).
+pub const NAIVE_PARALLEL_EPSILON: f64 = 1e-6;
+
+/// The lecture's ray-polygon test as printed (slides 17-19), the naive variant.
+///
+/// ```text
+/// n = (p1 − p0) × (p2 − p0)
+/// t = ((p0 − e) · n) / (d · n)           no hit if d · n = 0 (here: |d · n| < 1e-6)
+/// pt = e + t d
+/// qi = n × (pi+1 − pi),  inside iff (pt − pi) · qi ≥ 0 for every edge i
+/// ```
+#[must_use]
+pub fn intersect_polygon_naive(
+    ray: &Ray,
+    polygon: &Polygon,
+    t_min: f64,
+    t_max: f64,
+) -> Option<f64> {
+    let n = polygon.lecture_normal();
+    let d_dot_n = ray.direction.dot(n);
+    if d_dot_n.abs() < NAIVE_PARALLEL_EPSILON {
+        return None;
+    }
+    let t = (polygon.vertices[0] - ray.origin).dot(n) / d_dot_n;
+    if !(t > t_min && t < t_max) {
+        return None;
+    }
+    let pt = ray.at(t);
+    let count = polygon.vertices.len();
+    let inside = (0..count).all(|i| {
+        let (pi, pj) = (polygon.vertices[i], polygon.vertices[(i + 1) % count]);
+        (pt - pi).dot(n.cross(pj - pi)) >= 0.0
+    });
+    inside.then_some(t)
+}
+
+/// The fan triangle containing `p` (a point in the polygon's plane) and its barycentric
+/// coordinates there; used to interpolate per-vertex `uv` when the hit came from the naive
+/// test, which does not produce them.
+#[must_use]
+pub fn fan_barycentric(polygon: &Polygon, p: Vec3) -> (usize, [f64; 3]) {
+    let mut last = (0, [1.0, 0.0, 0.0]);
+    for fan in 0..polygon.fan_len() {
+        let [a, b, c] = polygon.fan_triangle(fan);
+        let normal = (b - a).cross(c - a);
+        let denominator = normal.dot(normal);
+        let ba = normal.dot((b - p).cross(c - p)) / denominator;
+        let bb = normal.dot((c - p).cross(a - p)) / denominator;
+        let weights = [ba, bb, 1.0 - ba - bb];
+        last = (fan, weights);
+        if weights.iter().all(|&w| w >= -1e-9) {
+            break;
+        }
+    }
+    last
+}
+
+/// The point with barycentric weights `b` in fan triangle `fan`, and its rounding-error bound.
+///
+/// ```text
+/// p = b0 p0 + b1 p1 + b2 p2,     |error| ≤ γ7 (|b0 p0| + |b1 p1| + |b2 p2|)   (pbrt-v4 §6.8.4)
+/// ```
+#[must_use]
+pub fn polygon_hit_point(polygon: &Polygon, fan: usize, b: [f64; 3]) -> (Vec3, Vec3) {
+    let [p0, p1, p2] = polygon.fan_triangle(fan);
+    let point = b[0] * p0 + b[1] * p1 + b[2] * p2;
+    let abs_sum = (b[0] * p0).abs() + (b[1] * p1).abs() + (b[2] * p2).abs();
+    (point, gamma(7) * abs_sum)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(size: f64) -> Polygon {
+        // In the plane z = 0, counter-clockwise seen from +z.
+        let s = size;
+        Polygon::new(
+            vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(s, 0.0, 0.0),
+                Vec3::new(s, s, 0.0),
+                Vec3::new(0.0, s, 0.0),
+            ],
+            None,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn normal_follows_the_counter_clockwise_rule() {
+        assert_eq!(square(1.0).normal, Vec3::Z);
+        // The lecture's n = (p1 − p0) × (p2 − p0) = (1,0,0) × (1,1,0) = (0,0,1).
+        assert_eq!(square(1.0).lecture_normal(), Vec3::Z);
+    }
+
+    #[test]
+    fn both_tests_hit_the_inside_by_hand() {
+        // e = (0.25, 0.5, 2), d = −z: t = ((p0 − e)·n)/(d·n) = (−2)/(−1) = 2.
+        let ray = Ray::new(Vec3::new(0.25, 0.5, 2.0), Vec3::NEG_Z);
+        let robust = intersect_polygon(&ray, &square(1.0), f64::INFINITY).unwrap();
+        assert_eq!(robust.t, 2.0);
+        assert_eq!(
+            intersect_polygon_naive(&ray, &square(1.0), 0.0, f64::INFINITY),
+            Some(2.0)
+        );
+        let (p, _) = polygon_hit_point(&square(1.0), robust.fan, robust.barycentric);
+        assert!((p - Vec3::new(0.25, 0.5, 0.0)).length() < 1e-15);
+    }
+
+    #[test]
+    fn outside_parallel_and_behind_miss() {
+        let poly = square(1.0);
+        let outside = Ray::new(Vec3::new(1.5, 0.5, 2.0), Vec3::NEG_Z);
+        assert!(intersect_polygon(&outside, &poly, f64::INFINITY).is_none());
+        let parallel = Ray::new(Vec3::new(0.5, 0.5, 0.0), Vec3::X);
+        assert!(intersect_polygon(&parallel, &poly, f64::INFINITY).is_none());
+        let behind = Ray::new(Vec3::new(0.5, 0.5, 2.0), Vec3::Z);
+        assert!(intersect_polygon(&behind, &poly, f64::INFINITY).is_none());
+    }
+
+    #[test]
+    fn a_tiny_polygon_is_hit_by_the_robust_test_only() {
+        let poly = square(1e-5);
+        let ray = Ray::new(Vec3::new(0.5e-5, 0.5e-5, 1.0), Vec3::NEG_Z);
+        assert!(intersect_polygon(&ray, &poly, f64::INFINITY).is_some());
+        assert!(intersect_polygon_naive(&ray, &poly, 0.0, f64::INFINITY).is_none());
+    }
+
+    #[test]
+    fn a_ray_through_the_shared_diagonal_hits() {
+        // The diagonal p0-p2 is shared by both fan triangles.
+        let ray = Ray::new(Vec3::new(0.3, 0.3, 1.0), Vec3::NEG_Z);
+        assert!(intersect_polygon(&ray, &square(1.0), f64::INFINITY).is_some());
+    }
+
+    #[test]
+    fn bad_polygons_are_rejected() {
+        let v = |x: f64, y: f64, z: f64| Vec3::new(x, y, z);
+        assert_eq!(
+            Polygon::new(vec![v(0., 0., 0.), v(1., 0., 0.)], None),
+            Err(PolygonError::TooFewVertices(2))
+        );
+        assert_eq!(
+            Polygon::new(vec![v(0., 0., 0.), v(1., 0., 0.), v(2., 0., 0.)], None),
+            Err(PolygonError::Degenerate)
+        );
+        assert_eq!(
+            Polygon::new(vec![v(0., 0., 0.), v(0., 0., 0.), v(1., 1., 0.)], None),
+            Err(PolygonError::RepeatedVertex(1))
+        );
+        let dart = vec![v(0., 0., 0.), v(2., 0., 0.), v(1., 0.5, 0.), v(1., 2., 0.)];
+        assert_eq!(Polygon::new(dart, None), Err(PolygonError::NotConvex(2)));
+        let bent = vec![v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.1), v(0., 1., 0.)];
+        assert!(matches!(
+            Polygon::new(bent, None),
+            Err(PolygonError::NotPlanar { .. })
+        ));
+    }
+
+    #[test]
+    fn fan_barycentric_reconstructs_the_point() {
+        let poly = square(2.0);
+        let p = Vec3::new(0.5, 1.5, 0.0);
+        let (fan, b) = fan_barycentric(&poly, p);
+        let (q, _) = polygon_hit_point(&poly, fan, b);
+        assert!((p - q).length() < 1e-12);
+        assert!(b.iter().all(|&w| w >= 0.0));
+    }
+}

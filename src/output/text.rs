@@ -1,0 +1,116 @@
+//! The ray tree as an indented text tree, for the terminal.
+
+use std::fmt::Write;
+
+use crate::math::{Color, Vec3};
+use crate::raytree::{PixelTree, RayNode};
+use crate::recorder::Outcome;
+
+fn color(c: Color) -> String {
+    format!("({:.4}, {:.4}, {:.4})", c.x, c.y, c.z)
+}
+
+fn vector(v: Vec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+}
+
+/// One line describing a node (without the tree drawing).
+#[must_use]
+pub fn node_line(node: &RayNode) -> String {
+    let mut line = format!(
+        "{} (depth {}, weight {:.4})",
+        node.kind.name(),
+        node.depth,
+        trim(node.weight)
+    );
+    if let Some(light) = node.light {
+        let _ = write!(line, " to light {light}");
+    }
+    match (&node.hit, node.outcome) {
+        (Some(hit), _) => {
+            let side = if hit.inside { ", from inside" } else { "" };
+            let _ = write!(
+                line,
+                ": hit \"{}\" at t = {:.4}{side}, p = {}",
+                hit.object,
+                hit.t,
+                vector(hit.point)
+            );
+            if let Some(uv) = hit.uv {
+                let _ = write!(line, ", uv = ({:.4}, {:.4})", uv.x, uv.y);
+            }
+        }
+        (None, Outcome::Blocked) => {
+            let _ = write!(
+                line,
+                ": blocked by \"{}\"",
+                node.blocker.as_deref().unwrap_or("?")
+            );
+        }
+        (None, Outcome::Filtered) => {
+            let _ = write!(
+                line,
+                ": filtered, transmittance {:.4}",
+                node.transmittance.unwrap_or(0.0)
+            );
+        }
+        (None, outcome) if outcome.is_not_traced() => {
+            let _ = write!(line, ": not traced ({})", outcome.name());
+            return line;
+        }
+        (None, outcome) => {
+            let _ = write!(line, ": {}", outcome.name());
+        }
+    }
+    if let Some(snell) = &node.snell {
+        let _ = write!(
+            line,
+            " [ηi {} → ηt {}, cos θi {:.4}]",
+            trim(snell.eta_i),
+            trim(snell.eta_t),
+            snell.cos_i
+        );
+    }
+    if let Some(local) = node.local {
+        let _ = write!(line, ", local {}", color(local));
+    }
+    let _ = write!(line, " → {}", color(node.color));
+    line
+}
+
+fn trim(x: f64) -> String {
+    let text = format!("{x:.4}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    text.to_string()
+}
+
+/// The whole tree, drawn with box characters, one node per line.
+#[must_use]
+pub fn tree_text(tree: &PixelTree) -> String {
+    let mut out = format!(
+        "pixel ({}, {}) of {}: color {}\n",
+        tree.pixel[0],
+        tree.pixel[1],
+        tree.scene,
+        color(tree.color)
+    );
+    let count = tree.samples.len();
+    for (i, sample) in tree.samples.iter().enumerate() {
+        draw(&mut out, sample, "", i + 1 == count);
+    }
+    out
+}
+
+fn draw(out: &mut String, node: &RayNode, prefix: &str, last: bool) {
+    let (branch, more) = if last {
+        ("└─ ", "   ")
+    } else {
+        ("├─ ", "│  ")
+    };
+    let _ = writeln!(out, "{prefix}{branch}{}", node_line(node));
+    let child_prefix = format!("{prefix}{more}");
+    let count = node.children.len();
+    for (i, child) in node.children.iter().enumerate() {
+        draw(out, child, &child_prefix, i + 1 == count);
+    }
+}

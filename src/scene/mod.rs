@@ -1,0 +1,99 @@
+//! The scene: what the tracer sees, built from a JSON scene file (see `scenes/README.md`).
+//!
+//! Data flows one way: [`load`] turns a file into a checked [`Scene`]; the tracer only
+//! reads it.
+
+mod file;
+
+use std::path::PathBuf;
+
+use crate::camera::Camera;
+use crate::effects::{Effect, EffectPlan, Effects};
+use crate::geometry::Shape;
+use crate::light::PointLight;
+use crate::material::Material;
+use crate::math::Color;
+
+pub use file::{load, parse, MAX_DEPTH_LIMIT, MAX_PIXELS};
+
+/// One object of the scene: a named shape made of a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// Its name (from the file, or `"sphere 2"` after its kind and index).
+    pub name: String,
+    /// Its geometry.
+    pub shape: Shape,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+}
+
+/// A checked scene, ready to trace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The file it came from, if any.
+    pub path: Option<PathBuf>,
+    /// The camera and image size.
+    pub camera: Camera,
+    /// Colour of rays that hit nothing.
+    pub background: Color,
+    /// Ambient light `Ia`.
+    pub ambient: Color,
+    /// Deepest ray allowed; the viewing ray has depth 1.
+    pub max_depth: u32,
+    /// Rays whose weight falls below this are not traced (the lecture's MinWeight).
+    pub min_weight: f64,
+    /// The effects simulated, and why the others are off.
+    pub effects: EffectPlan,
+    /// Point lights.
+    pub lights: Vec<PointLight>,
+    /// Materials, referenced by index.
+    pub materials: Vec<Material>,
+    /// The objects.
+    pub objects: Vec<Object>,
+}
+
+impl Scene {
+    /// The material of object `index`.
+    #[must_use]
+    pub fn material_of(&self, index: usize) -> &Material {
+        &self.materials[self.objects[index].material]
+    }
+
+    /// The effects this scene's contents call for, whatever it lists.
+    #[must_use]
+    pub fn used_effects(lights: &[PointLight], materials: &[&Material]) -> Effects {
+        let mut used = Effects::NONE;
+        if !lights.is_empty() {
+            used = used.with(Effect::Shadows);
+        }
+        if materials.iter().any(|m| m.ks > 0.0) {
+            used = used.with(Effect::Reflection);
+        }
+        if materials.iter().any(|m| m.kt > 0.0) {
+            used = used.with(Effect::Refraction);
+        }
+        if materials.iter().any(|m| m.texture.is_some()) {
+            used = used.with(Effect::Textures);
+        }
+        used
+    }
+
+    /// What a scene lacks when it does not use `effect`.
+    #[must_use]
+    pub fn unused_reason(effect: Effect) -> &'static str {
+        match effect {
+            Effect::Shadows => "the scene has no light",
+            Effect::Reflection => "no material has ks > 0",
+            Effect::Refraction => "no material has kt > 0",
+            Effect::Textures => "no material has a texture",
+        }
+    }
+
+    /// A copy with the image resized (the camera's field of view is kept).
+    #[must_use]
+    pub fn with_size(mut self, width: u32, height: u32) -> Self {
+        self.camera.width = width;
+        self.camera.height = height;
+        self
+    }
+}

@@ -1,0 +1,92 @@
+//! Stage 3: local intensity `Il`, the light that reaches the hit point straight from the
+//! light sources (slide 7, part 1).
+//!
+//! ```text
+//! Il = Ia · Kd · C  +  Σ over lights j that the shadow ray reaches:
+//!                        Sj · Ij · ( Kd · C · (N · L) + Ksp · (R · V)^n )
+//! ```
+//! `Ia` ambient light, `C` surface colour (or texel), `N` unit normal facing the viewer,
+//! `L` unit vector to the light, `Ij` the light's colour, `Sj` what the shadow ray lets
+//! through (1 lit, 0 blocked, a product of `Kt` when filtered), `R` the mirror of `L`
+//! about `N`, `V` the unit vector back towards the viewer, `Ksp` the highlight weight, `n`
+//! the shininess. The tracer sums the terms; each term is one function here.
+
+use crate::math::{Color, Vec3};
+use crate::reflection::reflect;
+
+/// The ambient term: light that is everywhere, scattered by the diffuse coefficient.
+///
+/// ```text
+/// ambient = Ia · Kd · C
+/// ```
+#[must_use]
+pub fn ambient(ia: Color, kd: f64, color: Color) -> Color {
+    ia * kd * color
+}
+
+/// Lambert's diffuse term for one light.
+///
+/// ```text
+/// diffuse = Kd · C · (N · L)        (only for N · L > 0)
+/// ```
+#[must_use]
+pub fn diffuse(kd: f64, color: Color, n_dot_l: f64) -> Color {
+    kd * color * n_dot_l.max(0.0)
+}
+
+/// Phong's highlight for one light.
+///
+/// ```text
+/// R = reflect(−L, N) = 2 (N · L) N − L
+/// highlight = Ksp · (R · V)^n        (0 when R · V ≤ 0)
+/// ```
+/// `n` and `l` unit vectors from the point, `v` the unit vector back to the viewer.
+#[must_use]
+pub fn phong_highlight(specular: f64, shininess: f64, n: Vec3, l: Vec3, v: Vec3) -> f64 {
+    if specular == 0.0 {
+        return 0.0;
+    }
+    let r_dot_v = reflect(-l, n).dot(v);
+    if r_dot_v > 0.0 {
+        specular * r_dot_v.powf(shininess)
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn diffuse_by_hand_and_clamped_behind() {
+        // Kd = 0.5, C = (1, 0.5, 0), N·L = cos 60° = 0.5  →  (0.25, 0.125, 0).
+        assert_eq!(
+            diffuse(0.5, Color::new(1.0, 0.5, 0.0), 0.5),
+            Color::new(0.25, 0.125, 0.0)
+        );
+        assert_eq!(diffuse(0.5, Color::ONE, -0.3), Color::ZERO);
+    }
+
+    #[test]
+    fn highlight_peaks_in_the_mirror_direction() {
+        let n = Vec3::Y;
+        let l = Vec3::new(1.0, 1.0, 0.0).normalize();
+        let mirror = Vec3::new(-1.0, 1.0, 0.0).normalize();
+        assert!((phong_highlight(0.8, 20.0, n, l, mirror) - 0.8).abs() < 1e-12);
+        // 10° off the mirror direction with n = 20: 0.8 · cos(10°)^20.
+        let off = Vec3::new(-(35f64.to_radians().cos()), 35f64.to_radians().sin(), 0.0);
+        let expected = 0.8 * 10f64.to_radians().cos().powf(20.0);
+        assert!((phong_highlight(0.8, 20.0, n, l, off) - expected).abs() < 1e-12);
+        // V on the light's side, away from R: R · V < 0, no highlight.
+        assert_eq!(phong_highlight(0.8, 20.0, n, l, Vec3::X), 0.0);
+    }
+
+    #[test]
+    fn ambient_scales_the_colour() {
+        assert_eq!(
+            ambient(Color::splat(0.2), 0.5, Color::new(1.0, 0.0, 0.5)),
+            Color::new(0.1, 0.0, 0.05)
+        );
+    }
+}

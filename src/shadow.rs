@@ -1,0 +1,89 @@
+//! Stage 4: shadows (slides 21-23). A point is lit by a light only if the shadow ray from
+//! the point to the light reaches it.
+//!
+//! Transparent objects do not block a shadow ray; they filter it: each transparent surface
+//! it crosses multiplies the light by that surface's `Kt` (a glass ball, crossed twice,
+//! passes `Kt²`). The first opaque surface blocks it. This is the "partially transparent
+//! objects with more computations" of slide 23, without bending the shadow ray.
+
+use crate::geometry::{Kernels, SurfacePoint};
+use crate::light::{to_light, PointLight};
+use crate::math::Vec3;
+use crate::ray::Ray;
+use crate::scene::Scene;
+
+/// The fraction of its length a shadow ray covers: it stops just short of the light, so
+/// that nothing at the light's own position counts as a blocker.
+pub const SHADOW_REACH: f64 = 1.0 - 1e-9;
+
+/// The shadow ray from a surface point towards a light, and the `t` where it stops.
+///
+/// ```text
+/// origin = p (offset off the surface towards the light),  d = L = normalize(light − origin)
+/// t_max  = |light − origin| · (1 − 10⁻⁹)
+/// ```
+/// `None` if the point is at the light.
+#[must_use]
+pub fn shadow_ray(
+    surface: &SurfacePoint,
+    light: &PointLight,
+    kernels: Kernels,
+) -> Option<(Ray, f64)> {
+    let (towards, _) = to_light(surface.point, light)?;
+    let origin = surface.spawn_origin(towards, kernels);
+    let (direction, distance) = to_light(origin, light)?;
+    Some((Ray::new(origin, direction), distance * SHADOW_REACH))
+}
+
+/// What a shadow ray lets through.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transmission {
+    /// 1 when nothing is in the way, 0 when an opaque object blocks, `Π Kt` in between.
+    pub transmittance: f64,
+    /// The opaque object that blocked the ray, if any.
+    pub blocker: Option<usize>,
+    /// Intersection tests spent.
+    pub tests: u64,
+}
+
+/// The light that passes along `ray` up to `t_max` (see the module documentation).
+///
+/// ```text
+/// S = Π Kt over the surfaces crossed in (0, t_max);  S = 0 at the first opaque one
+/// ```
+/// Stops at the first opaque surface: a shadow ray only needs to know whether something is
+/// hit, not which hit is closest (slide 23).
+#[must_use]
+pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f64, kernels: Kernels) -> Transmission {
+    let mut result = Transmission {
+        transmittance: 1.0,
+        blocker: None,
+        tests: 0,
+    };
+    for (index, object) in scene.objects.iter().enumerate() {
+        result.tests += 1;
+        let kt = scene.materials[object.material].kt;
+        let mut crossings = 0;
+        object
+            .shape
+            .crossings(ray, t_max, kernels, |_| crossings += 1);
+        if crossings > 0 {
+            if kt == 0.0 {
+                return Transmission {
+                    transmittance: 0.0,
+                    blocker: Some(index),
+                    ..result
+                };
+            }
+            result.transmittance *= kt.powi(crossings);
+        }
+    }
+    result
+}
+
+/// `N · L` for a light direction: no shadow ray is needed when it is ≤ 0 (slide 23),
+/// because the light is behind the surface.
+#[must_use]
+pub fn faces_light(n: Vec3, l: Vec3) -> bool {
+    n.dot(l) > 0.0
+}
