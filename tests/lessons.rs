@@ -1,0 +1,244 @@
+//! Every command shown in a lesson is run, and its output must match what the lesson shows:
+//! a lesson can never go stale.
+//!
+//! A lesson shows a command and its output in a fenced block marked `console`:
+//!
+//! ````text
+//! ```console
+//! $ whitted trace scenes/lessons/02-sphere.json --pixel 80,60
+//! pixel (80, 60) of scenes/lessons/02-sphere.json: color (...)
+//! ```
+//! ````
+//!
+//! Each line starting with `$ whitted` is run (in a scratch folder where `scenes/` is the
+//! shipped scenes, so outputs never land in the repository); the lines after it, up to the
+//! next `$` or the end of the block, are its expected output: stdout, then stderr. In an
+//! expected line, `[..]` matches any text (for timings); a line `...` matches any number of
+//! lines. A command that should fail shows `? N` (its exit code) as its last line.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Markdown files under `lessons/`, recursively, sorted.
+fn lesson_files() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "md") {
+                out.push(path);
+            }
+        }
+    }
+    let mut files = Vec::new();
+    walk(&root().join("lessons"), &mut files);
+    files.sort();
+    files
+}
+
+/// A shown command: where it is, its arguments, and the output the lesson shows.
+#[derive(Debug)]
+struct Shown {
+    file: PathBuf,
+    line: usize,
+    args: Vec<String>,
+    expected: Vec<String>,
+    exit_code: i32,
+}
+
+/// Splits a command line into words, honouring double and single quotes.
+fn split_words(line: &str) -> Vec<String> {
+    let mut words = Vec::new();
+    let mut word = String::new();
+    let mut quote = None;
+    let mut in_word = false;
+    for c in line.chars() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), c) => word.push(c),
+            (None, '"' | '\'') => {
+                quote = Some(c);
+                in_word = true;
+            }
+            (None, c) if c.is_whitespace() => {
+                if in_word {
+                    words.push(std::mem::take(&mut word));
+                    in_word = false;
+                }
+            }
+            (None, c) => {
+                word.push(c);
+                in_word = true;
+            }
+        }
+    }
+    if in_word {
+        words.push(word);
+    }
+    words
+}
+
+fn shown_commands(file: &Path) -> Vec<Shown> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut shown: Vec<Shown> = Vec::new();
+    let mut in_console = false;
+    for (index, line) in text.lines().enumerate() {
+        let trimmed = line.trim_end();
+        if !in_console {
+            in_console = trimmed == "```console";
+            continue;
+        }
+        if trimmed == "```" {
+            in_console = false;
+        } else if let Some(command) = trimmed.strip_prefix("$ ") {
+            let words = split_words(command);
+            assert_eq!(
+                words.first().map(String::as_str),
+                Some("whitted"),
+                "{}:{}: only whitted commands can be checked",
+                file.display(),
+                index + 1
+            );
+            shown.push(Shown {
+                file: file.to_path_buf(),
+                line: index + 1,
+                args: words[1..].to_vec(),
+                expected: Vec::new(),
+                exit_code: 0,
+            });
+        } else if let Some(current) = shown.last_mut() {
+            match trimmed.strip_prefix("? ").and_then(|c| c.parse().ok()) {
+                Some(code) => current.exit_code = code,
+                None => current.expected.push(trimmed.to_string()),
+            }
+        } else {
+            panic!(
+                "{}:{}: output before any `$ whitted` command",
+                file.display(),
+                index + 1
+            );
+        }
+    }
+    shown
+}
+
+/// True when `actual` matches `pattern`, where `[..]` stands for any text.
+fn line_matches(pattern: &str, actual: &str) -> bool {
+    let parts: Vec<&str> = pattern.split("[..]").collect();
+    if parts.len() == 1 {
+        return pattern == actual;
+    }
+    let Some(mut rest) = actual.strip_prefix(parts[0]) else {
+        return false;
+    };
+    for (i, part) in parts.iter().enumerate().skip(1) {
+        if i == parts.len() - 1 {
+            return rest.ends_with(part);
+        }
+        match rest.find(part) {
+            Some(at) => rest = &rest[at + part.len()..],
+            None => return false,
+        }
+    }
+    true
+}
+
+/// True when the actual lines match the expected ones (with `...` lines skipping any).
+fn lines_match(expected: &[String], actual: &[&str]) -> bool {
+    match expected.split_first() {
+        None => actual.is_empty(),
+        Some((first, rest)) if first == "..." => {
+            (0..=actual.len()).any(|skip| lines_match(rest, &actual[skip..]))
+        }
+        Some((first, rest)) => {
+            actual.first().is_some_and(|a| line_matches(first, a))
+                && lines_match(rest, &actual[1..])
+        }
+    }
+}
+
+fn scratch_folder() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("whitted-lessons-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let link = dir.join("scenes");
+    if !link.exists() {
+        #[cfg(unix)]
+        std::os::unix::fs::symlink(root().join("scenes"), &link).unwrap();
+    }
+    dir
+}
+
+fn run(shown: &Shown, folder: &Path) -> Result<(), String> {
+    let output = Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args(&shown.args)
+        .current_dir(folder)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let actual: Vec<&str> = stdout
+        .lines()
+        .chain(stderr.lines())
+        .map(str::trim_end)
+        .collect();
+    let code = output.status.code().unwrap_or(-1);
+    if code != shown.exit_code || !lines_match(&shown.expected, &actual) {
+        return Err(format!(
+            "{}:{}: `whitted {}` (exit {code}, lesson expects {}) printed:\n{}\n--- the lesson shows:\n{}",
+            shown.file.strip_prefix(root()).unwrap_or(&shown.file).display(),
+            shown.line,
+            shown.args.join(" "),
+            shown.exit_code,
+            actual.join("\n"),
+            shown.expected.join("\n")
+        ));
+    }
+    Ok(())
+}
+
+#[test]
+fn every_command_in_the_lessons_prints_what_the_lesson_shows() {
+    let folder = scratch_folder();
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for file in lesson_files() {
+        for shown in shown_commands(&file) {
+            count += 1;
+            if let Err(failure) = run(&shown, &folder) {
+                failures.push(failure);
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&folder);
+    assert!(
+        failures.is_empty(),
+        "{} of {count} lesson commands differ:\n\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
+}
+
+#[test]
+fn the_matcher_can_fail() {
+    let expected: Vec<String> = ["a [..] c", "...", "z"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    assert!(lines_match(&expected, &["a b c", "x", "y", "z"]));
+    assert!(lines_match(&expected, &["a  c", "z"]));
+    assert!(!lines_match(&expected, &["a b d", "z"]));
+    assert!(!lines_match(&expected, &["a b c", "x"]));
+    assert!(!line_matches("t = 4.0000", "t = 4.0001"));
+    assert_eq!(
+        split_words("trace 'a b' --pixel 1,2"),
+        ["trace", "a b", "--pixel", "1,2"]
+    );
+}
