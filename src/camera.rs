@@ -90,24 +90,6 @@ impl Camera {
     }
 }
 
-/// Image positions of the `n × n` regular grid of samples inside pixel `(x, y)`, row by row.
-///
-/// ```text
-/// (x + (i + 0.5)/n,  y + (j + 0.5)/n),   j = 0..n (rows), i = 0..n (columns)
-/// ```
-/// With `n = 1` it is the pixel's centre.
-pub fn sample_grid(x: u32, y: u32, n: u32) -> impl Iterator<Item = (f64, f64)> {
-    let step = 1.0 / f64::from(n);
-    (0..n).flat_map(move |j| {
-        (0..n).map(move |i| {
-            (
-                f64::from(x) + (f64::from(i) + 0.5) * step,
-                f64::from(y) + (f64::from(j) + 0.5) * step,
-            )
-        })
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,15 +141,5 @@ mod tests {
     fn degenerate_bases_are_rejected() {
         assert!(Camera::look_at(Vec3::ZERO, Vec3::ZERO, Vec3::Y, 40.0, 1, 1).is_none());
         assert!(Camera::look_at(Vec3::ZERO, Vec3::Y, Vec3::Y, 40.0, 1, 1).is_none());
-    }
-
-    #[test]
-    fn sample_grid_is_the_centre_for_one_and_regular_for_more() {
-        assert_eq!(sample_grid(3, 4, 1).collect::<Vec<_>>(), vec![(3.5, 4.5)]);
-        let grid: Vec<_> = sample_grid(0, 0, 2).collect();
-        assert_eq!(
-            grid,
-            vec![(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)]
-        );
     }
 }

@@ -14,7 +14,7 @@
 //!
 //! Modules in the order of the algorithm: [`camera`] (viewing rays), [`geometry`]
 //! (ray-sphere and ray-polygon intersection), [`shading`] (local intensity), [`shadow`],
-//! [`reflection`], [`refraction`], [`texture`], [`tracer`] (the recursion), [`recorder`]
+//! [`reflection`], [`refraction`], [`texture`], [`sampling`] (antialiasing), [`tracer`] (the recursion), [`recorder`]
 //! and [`raytree`] (what the tracer reports), [`render`] (the whole image), [`output`],
 //! [`scene`] (loading), [`cli`].
 //!
@@ -43,6 +43,7 @@ pub mod recorder;
 pub mod reflection;
 pub mod refraction;
 pub mod render;
+pub mod sampling;
 pub mod scene;
 pub mod shading;
 pub mod shadow;

@@ -13,7 +13,6 @@
 //! not traced (effect off, too deep, too light, total internal reflection) are reported to
 //! the recorder with their reason.
 
-use crate::camera::sample_grid;
 use crate::effects::Effect;
 use crate::geometry::{Kernels, ShapeHit};
 use crate::light::to_light;
@@ -22,19 +21,20 @@ use crate::ray::{Ray, RayKind};
 use crate::recorder::{HitRecord, Outcome, RayStart, Recorder};
 use crate::reflection::reflect;
 use crate::refraction::{refract_with, MediumStack, Snell};
+use crate::sampling::Sampling;
 use crate::scene::Scene;
 use crate::shading::{ambient, diffuse, phong_highlight};
 use crate::shadow::{faces_light, shadow_ray, transmittance};
 
-/// How a scene is traced: the kernels and the samples per pixel.
+/// How a scene is traced: the kernels and how pixels are sampled.
 #[derive(Clone, Copy, Debug)]
 pub struct Tracer<'s> {
     /// The scene.
     pub scene: &'s Scene,
     /// Intersection and spawning kernels.
     pub kernels: Kernels,
-    /// `n` for an `n × n` grid of viewing rays per pixel.
-    pub samples: u32,
+    /// Where each pixel's viewing rays pass.
+    pub sampling: Sampling,
 }
 
 /// A secondary branch: either a ray to trace or a reason it is not traced.
@@ -50,30 +50,33 @@ impl<'s> Tracer<'s> {
         Self {
             scene,
             kernels: Kernels::Robust,
-            samples: 1,
+            sampling: Sampling::Grid(1),
         }
     }
 
-    /// The colour of pixel `(x, y)`: the average of its `samples × samples` viewing rays.
+    /// The colour of pixel `(x, y)`: the average of its viewing rays (see [`Sampling`]).
     pub fn trace_pixel<R: Recorder>(&self, x: u32, y: u32, recorder: &mut R) -> Color {
-        let mut sum = Color::ZERO;
-        for (sx, sy) in sample_grid(x, y, self.samples) {
-            recorder.begin_sample(sx, sy);
-            let ray = self.scene.camera.viewing_ray(sx, sy);
-            let start = RayStart {
-                kind: RayKind::Viewing,
-                depth: 1,
-                weight: 1.0,
-                origin: ray.origin,
-                direction: Some(ray.direction),
-                light: None,
-                snell: None,
-            };
-            sum += self.trace(&ray, &start, MediumStack::default(), recorder);
-        }
-        let color = sum / f64::from(self.samples * self.samples);
+        let color = self
+            .sampling
+            .pixel_color(x, y, |sx, sy| self.trace_viewing(sx, sy, recorder));
         recorder.end_pixel(x, y, color);
         color
+    }
+
+    /// The colour of the viewing ray through image position `(sx, sy)` (pixel units).
+    pub fn trace_viewing<R: Recorder>(&self, sx: f64, sy: f64, recorder: &mut R) -> Color {
+        recorder.begin_sample(sx, sy);
+        let ray = self.scene.camera.viewing_ray(sx, sy);
+        let start = RayStart {
+            kind: RayKind::Viewing,
+            depth: 1,
+            weight: 1.0,
+            origin: ray.origin,
+            direction: Some(ray.direction),
+            light: None,
+            snell: None,
+        };
+        self.trace(&ray, &start, MediumStack::default(), recorder)
     }
 
     /// The colour a ray brings back (the lecture's `RayTracing`), with the ray already spawned.

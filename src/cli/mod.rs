@@ -11,6 +11,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::effects::{Effect, Effects};
 use crate::error::{Error, Result};
 use crate::geometry::Kernels;
+use crate::sampling::Sampling;
 use crate::scene::{self, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS};
 use crate::tracer::Tracer;
 
@@ -163,7 +164,7 @@ impl SceneArgs {
         Tracer {
             scene,
             kernels: self.kernels,
-            samples: self.samples,
+            sampling: Sampling::Grid(self.samples),
         }
     }
 }

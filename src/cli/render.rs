@@ -172,7 +172,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
                 })
                 .collect(),
             image: [image.width, image.height],
-            samples: tracer.samples,
+            samples: args.scene.samples,
             kernels: tracer.kernels,
             time_s: Timing {
                 load: (loaded - started).as_secs_f64(),
