@@ -1,7 +1,9 @@
 //! The command line. One file per subcommand; parsing and printing only, the work is
 //! done by the library.
 
+mod explain;
 mod render;
+mod stages;
 mod trace;
 
 use std::path::PathBuf;
@@ -39,6 +41,14 @@ pub enum Command {
     ///
     /// Example: whitted trace scenes/glass-cube.json --pixel 160,120 --json tree.json
     Trace(trace::TraceArgs),
+    /// Work one pixel out step by step: each formula, with its numbers, and the result.
+    ///
+    /// Example: whitted explain scenes/lessons/02-sphere.json --pixel 80,60 --stage sphere
+    Explain(explain::ExplainArgs),
+    /// Render the scene once per stage of the algorithm, side by side in one labelled PNG.
+    ///
+    /// Example: whitted stages scenes/whitted-1980.json -o stages.png
+    Stages(stages::StagesArgs),
 }
 
 /// Options that change how a scene is traced, shared by every subcommand.
@@ -189,5 +199,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Trace(args) => trace::run(&args),
+        Command::Explain(args) => explain::run(&args),
+        Command::Stages(args) => stages::run(&args),
     }
 }

@@ -1,0 +1,56 @@
+//! `whitted explain`: one pixel worked out step by step with the lecture's formulas.
+
+use clap::{Args, ValueEnum};
+
+use super::{check_pixel, parse_pixel, SceneArgs};
+use crate::error::Result;
+use crate::explain::{explain, to_json, to_markdown, to_text, Stage};
+use crate::render::trace_pixels;
+
+/// How `whitted explain` prints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Indented text for the terminal.
+    Text,
+    /// Markdown with TeX formulas, for a lesson page.
+    Markdown,
+    /// The same steps as JSON data.
+    Json,
+}
+
+/// `whitted explain`.
+#[derive(Debug, Args)]
+pub struct ExplainArgs {
+    /// Scene and tracing options.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The pixel to explain: X,Y from the top-left (0,0).
+    #[arg(long, value_parser = parse_pixel)]
+    pub pixel: (u32, u32),
+    /// Only the steps of this stage (repeatable).
+    #[arg(long, value_enum)]
+    pub stage: Vec<Stage>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Runs `whitted explain`.
+///
+/// # Errors
+/// Bad scenes, a pixel outside the image.
+pub fn run(args: &ExplainArgs) -> Result<()> {
+    let scene = args.scene.load()?;
+    check_pixel(&scene, args.pixel)?;
+    let tracer = args.scene.tracer(&scene);
+    let trees = trace_pixels(&tracer, &[args.pixel]);
+    let explanation = explain(&tracer, &trees[0]).only(&args.stage);
+    let text = match args.format {
+        Format::Text => to_text(&explanation),
+        Format::Markdown => to_markdown(&explanation),
+        Format::Json => to_json(&explanation)?,
+    };
+    // A closed pipe (`| head`) is not an error worth a panic.
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+    Ok(())
+}

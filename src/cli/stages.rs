@@ -1,0 +1,49 @@
+//! `whitted stages`: one render per stage of the algorithm, in one labelled PNG.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::SceneArgs;
+use crate::error::Result;
+use crate::output;
+use crate::render::RenderOptions;
+use crate::stages::stages_image;
+
+/// `whitted stages`.
+#[derive(Debug, Args)]
+pub struct StagesArgs {
+    /// Scene and tracing options.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The PNG to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Runs `whitted stages`.
+///
+/// # Errors
+/// Bad scenes, an output that cannot be written.
+pub fn run(args: &StagesArgs) -> Result<()> {
+    let scene = args.scene.load()?;
+    output::atomic::check_writable(&args.output)?;
+    let tracer = args.scene.tracer(&scene);
+    let options = RenderOptions {
+        threads: args.threads,
+        progress: false,
+    };
+    let sheet = stages_image(&tracer, options)?;
+    output::png::write_png(&sheet, &args.output, false)?;
+    println!(
+        "wrote {} ({}×{}, {} stages)",
+        args.output.display(),
+        sheet.width,
+        sheet.height,
+        crate::stages::stage_scenes(&scene).len()
+    );
+    Ok(())
+}
