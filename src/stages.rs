@@ -4,7 +4,8 @@
 //! The tracer is not changed: each stage is a transformed copy of the scene.
 //!
 //! ```text
-//! 1 hit or miss   every material flat (Ia = 1, Kd = 1, no lights, no Ks, Kt, texture): Il = C
+//! 1 hit or miss   every material flat (Ia = 1, Kd = 1, no lights, no Ks, Kt): Il = C
+//!                 (a texture's mean colour for C)
 //! 2 local         the scene with every effect off: Il from every light, no shadow rays
 //! 3 + shadows     then the effects added one by one with EffectPlan::narrowed
 //! 4 + reflection
@@ -41,7 +42,16 @@ pub fn hit_or_miss(scene: &Scene) -> Scene {
         m.ks = 0.0;
         m.kt = 0.0;
         m.specular = 0.0;
-        m.texture = None;
+        // A textured surface shows its texture's mean colour, so that it stands apart.
+        if let Some(texture) = m.texture.take() {
+            m.color = match texture {
+                crate::texture::Texture::Checker { even, odd, .. } => (even + odd) / 2.0,
+                crate::texture::Texture::Image(image) => {
+                    image.texels.iter().copied().sum::<crate::math::Color>()
+                        / image.texels.len().max(1) as f64
+                }
+            };
+        }
     }
     flat.effects = flat.effects.narrowed(Effects::NONE);
     flat

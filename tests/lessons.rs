@@ -219,6 +219,10 @@ fn every_command_in_the_lessons_prints_what_the_lesson_shows() {
     }
     let _ = std::fs::remove_dir_all(&folder);
     assert!(
+        count > 0 || lesson_files().is_empty(),
+        "lessons/ has lesson files but not one checked command: a ```console block with `$ whitted ...` lines is what makes a lesson checkable"
+    );
+    assert!(
         failures.is_empty(),
         "{} of {count} lesson commands differ:\n\n{}",
         failures.len(),
