@@ -34,6 +34,10 @@ pub fn refraction_radicand(cos_i: f64, eta_r: f64) -> f64 {
 impl Snell {
     /// Snell's quantities for the incoming direction `d` (towards the surface) and the unit
     /// normal `n` facing it (`d · n ≤ 0`), going from index `eta_i` to `eta_t`.
+    ///
+    /// ```text
+    /// cos θi = n · I,  I = −d
+    /// ```
     #[must_use]
     pub fn new(d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Self {
         let cos_i = (-d).dot(n).clamp(-1.0, 1.0);
@@ -57,7 +61,11 @@ impl Snell {
         self.radicand < 0.0
     }
 
-    /// `sin θi`, from `cos θi`.
+    /// `sin θi`, from `cos θi`: the left-hand side of Snell's law is `ηi · sin θi`.
+    ///
+    /// ```text
+    /// ηi sin θi = ηt sin θt
+    /// ```
     #[must_use]
     pub fn sin_i(&self) -> f64 {
         (1.0 - self.cos_i * self.cos_i).max(0.0).sqrt()

@@ -83,6 +83,10 @@ pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f64, kernels: Kernels) -> 
 
 /// `N · L` for a light direction: no shadow ray is needed when it is ≤ 0 (slide 23),
 /// because the light is behind the surface.
+///
+/// ```text
+/// N · L ≤ 0: no shadow ray
+/// ```
 #[must_use]
 pub fn faces_light(n: Vec3, l: Vec3) -> bool {
     n.dot(l) > 0.0

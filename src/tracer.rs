@@ -80,6 +80,12 @@ impl<'s> Tracer<'s> {
     }
 
     /// The colour a ray brings back (the lecture's `RayTracing`), with the ray already spawned.
+    ///
+    /// ```text
+    /// Il = Ia · Kd · C  +  Σj Sj · Ij · (Kd · C · (N · L) + Ksp · (R · V)^n)
+    /// color = Il + Ks·Is + Kt·It
+    /// ```
+    /// On total internal reflection the reflection ray carries `Ks + Kt` and `It` is not traced.
     pub fn trace<R: Recorder>(
         &self,
         ray: &Ray,
@@ -250,6 +256,10 @@ impl<'s> Tracer<'s> {
 
     /// The termination tests shared by reflection and refraction (slide 9), in order:
     /// effect off, too deep, too light. `None` when the branch may be traced.
+    ///
+    /// ```text
+    /// weight' = weight · Ks (reflection) or weight · Kt (refraction); not traced if weight' < MinWeight or depth' > max_depth
+    /// ```
     fn cut(&self, effect: Effect, child: &RayStart) -> Option<Outcome> {
         if !self.scene.effects.is_on(effect) {
             Some(Outcome::EffectOff)

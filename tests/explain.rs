@@ -28,7 +28,7 @@ fn explained(scene: &whitted::Scene, x: u32, y: u32) -> Explanation {
     explain(&tracer, tree)
 }
 
-fn steps<'a>(e: &'a Explanation, stage: Stage) -> Vec<&'a Step> {
+fn steps(e: &Explanation, stage: Stage) -> Vec<&Step> {
     e.steps.iter().filter(|s| s.stage == stage).collect()
 }
 
@@ -59,10 +59,7 @@ fn camera_viewing_ray_of_lesson_1() {
     let scene = load("lessons/01-camera.json");
     let e = explained(&scene, 3, 2);
     let camera = steps(&e, Stage::Camera);
-    insta::assert_snapshot!(
-        "camera_01_3_2",
-        to_text(&e.clone().only(&[Stage::Camera]))
-    );
+    insta::assert_snapshot!("camera_01_3_2", to_text(&e.clone().only(&[Stage::Camera])));
     let d = calc(camera[1], "d = ").value.clone();
     let expected = viewing_direction(&scene, 3, 2);
     assert!(close(d[0], expected.x) && close(d[1], expected.y) && close(d[2], expected.z));
@@ -74,7 +71,10 @@ fn camera_viewing_ray_of_lesson_1() {
 fn sphere_test_of_lesson_2_solves_the_quadratic() {
     let scene = load("lessons/02-sphere.json");
     let e = explained(&scene, 80, 60);
-    insta::assert_snapshot!("sphere_02_80_60", to_text(&e.clone().only(&[Stage::Sphere])));
+    insta::assert_snapshot!(
+        "sphere_02_80_60",
+        to_text(&e.clone().only(&[Stage::Sphere]))
+    );
     let test = steps(&e, Stage::Sphere)[0];
     let (a, b, c) = (
         calc(test, "A =").value[0],
@@ -91,13 +91,20 @@ fn sphere_test_of_lesson_2_solves_the_quadratic() {
     assert!(close(disc, b * b - 4.0 * c) && disc > 0.0);
     let t = calc(test, "t =").value.clone();
     for root in &t {
-        assert!(close(root * root + b * root + c, 0.0), "t = {root} solves t² + Bt + C = 0");
+        assert!(
+            close(root * root + b * root + c, 0.0),
+            "t = {root} solves t² + Bt + C = 0"
+        );
     }
     assert!(t[0] < t[1] && t[0] > 0.0);
     // The kept root is the tree's t.
     let tree = &trace_pixels(&Tracer::new(&scene), &[(80, 60)])[0];
     assert!(close(tree.samples[0].hit.as_ref().unwrap().t, t[0]));
-    assert!(test.verdict.as_deref().unwrap().contains("t0 = 4.0002 > 0 is kept"));
+    assert!(test
+        .verdict
+        .as_deref()
+        .unwrap()
+        .contains("t0 = 4.0002 > 0 is kept"));
 }
 
 #[test]
@@ -114,7 +121,10 @@ fn sphere_miss_says_so() {
 fn polygon_test_of_lesson_3_checks_every_edge() {
     let scene = load("lessons/03-polygon.json");
     let e = explained(&scene, 103, 67);
-    insta::assert_snapshot!("polygon_03_103_67", to_text(&e.clone().only(&[Stage::Polygon])));
+    insta::assert_snapshot!(
+        "polygon_03_103_67",
+        to_text(&e.clone().only(&[Stage::Polygon]))
+    );
     let tests = steps(&e, Stage::Polygon);
     let triangle = tests[0];
     // Independently: the plane of the triangle and the ray.
@@ -134,7 +144,11 @@ fn polygon_test_of_lesson_3_checks_every_edge() {
         let side = calc(triangle, &format!("(pt − p{i})")).value[0];
         assert!(close(side, (pt - p[i]).dot(q)) && side >= 0.0);
     }
-    assert!(triangle.verdict.as_deref().unwrap().starts_with("inside every edge"));
+    assert!(triangle
+        .verdict
+        .as_deref()
+        .unwrap()
+        .starts_with("inside every edge"));
     // The pentagon is behind the triangle here but its edges say whether the line meets it.
     assert!(tests[2].title.contains("closest hit: \"triangle\""));
 }
@@ -143,14 +157,20 @@ fn polygon_test_of_lesson_3_checks_every_edge() {
 fn shading_of_lesson_4_adds_up_to_the_local_intensity() {
     let scene = load("lessons/04-local.json");
     let e = explained(&scene, 70, 45);
-    insta::assert_snapshot!("shading_04_70_45", to_text(&e.clone().only(&[Stage::Shading])));
+    insta::assert_snapshot!(
+        "shading_04_70_45",
+        to_text(&e.clone().only(&[Stage::Shading]))
+    );
     let shading = steps(&e, Stage::Shading);
     // Ambient by hand: Ia · Kd · C = 0.1 · 0.7 · (0.8, 0.15, 0.15).
     let ambient = &shading[0].calcs[0].value;
     assert!(close(ambient[0], 0.1 * 0.7 * 0.8) && close(ambient[1], 0.1 * 0.7 * 0.15));
     // Each light: Ij · (Kd C (N·L) + Ksp (R·V)^n), recomputed from N·L and R·V here.
     let mut il = Color::new(ambient[0], ambient[1], ambient[2]);
-    let lights: Vec<_> = shading.iter().filter(|s| s.title.contains("diffuse")).collect();
+    let lights: Vec<_> = shading
+        .iter()
+        .filter(|s| s.title.contains("diffuse"))
+        .collect();
     assert_eq!(lights.len(), 2);
     let colors = [Color::splat(0.9), Color::new(0.3, 0.3, 0.6)];
     let shadow = steps(&e, Stage::Shadow);
@@ -164,33 +184,58 @@ fn shading_of_lesson_4_adds_up_to_the_local_intensity() {
     let total = &shading.last().unwrap().calcs[0].value;
     assert!(close(total[0], il.x) && close(total[1], il.y) && close(total[2], il.z));
     let tree = &trace_pixels(&Tracer::new(&scene), &[(70, 45)])[0];
-    assert_eq!(tree.samples[0].local, Some(Color::new(total[0], total[1], total[2])));
+    assert_eq!(
+        tree.samples[0].local,
+        Some(Color::new(total[0], total[1], total[2]))
+    );
 }
 
 #[test]
 fn shadow_rays_of_lesson_5_lit_and_blocked() {
     let scene = load("lessons/05-shadows.json");
     let blocked = explained(&scene, 90, 80);
-    insta::assert_snapshot!("shadow_05_90_80", to_text(&blocked.clone().only(&[Stage::Shadow])));
+    insta::assert_snapshot!(
+        "shadow_05_90_80",
+        to_text(&blocked.clone().only(&[Stage::Shadow]))
+    );
     let step = steps(&blocked, Stage::Shadow)[0];
-    assert!(step.verdict.as_deref().unwrap().contains("blocked by \"ball\": S = 0"));
+    assert!(step
+        .verdict
+        .as_deref()
+        .unwrap()
+        .contains("blocked by \"ball\": S = 0"));
     // Independently: the segment from the floor point to the light passes within R of the
     // ball's centre.
-    let p = blocked.steps.iter().find(|s| s.title.starts_with("the closest hit")).unwrap();
+    let p = blocked
+        .steps
+        .iter()
+        .find(|s| s.title.starts_with("the closest hit"))
+        .unwrap();
     let p = &p.calcs[0].value;
-    let (p, light, c) = (Vec3::new(p[0], p[1], p[2]), Vec3::new(-2.0, 5.0, -2.0), Vec3::new(0.0, 0.8, 0.0));
+    let (p, light, c) = (
+        Vec3::new(p[0], p[1], p[2]),
+        Vec3::new(-2.0, 5.0, -2.0),
+        Vec3::new(0.0, 0.8, 0.0),
+    );
     let l = (light - p).normalize();
     let along = (c - p).dot(l);
     assert!(((c - p) - along * l).length() < 0.8 && along > 0.0);
     let lit = explained(&scene, 60, 90);
-    assert!(steps(&lit, Stage::Shadow)[0].verdict.as_deref().unwrap().contains("S = 1"));
+    assert!(steps(&lit, Stage::Shadow)[0]
+        .verdict
+        .as_deref()
+        .unwrap()
+        .contains("S = 1"));
 }
 
 #[test]
 fn reflection_of_lesson_6_mirrors_about_the_normal() {
     let scene = load("lessons/06-reflection.json");
     let e = explained(&scene, 80, 50);
-    insta::assert_snapshot!("reflection_06_80_50", to_text(&e.clone().only(&[Stage::Reflection])));
+    insta::assert_snapshot!(
+        "reflection_06_80_50",
+        to_text(&e.clone().only(&[Stage::Reflection]))
+    );
     let step = steps(&e, Stage::Reflection)[0];
     let r = &calc(step, "R = ").value;
     let r = Vec3::new(r[0], r[1], r[2]);
@@ -202,7 +247,11 @@ fn reflection_of_lesson_6_mirrors_about_the_normal() {
     // The part along the surface is kept: R × n = d × n.
     assert!((r.cross(n) - d.cross(n)).length() < 1e-12);
     assert!(close(calc(step, "weight'").value[0], 0.8));
-    let child = node.children.iter().find(|c| c.kind == whitted::ray::RayKind::Reflection).unwrap();
+    let child = node
+        .children
+        .iter()
+        .find(|c| c.kind == whitted::ray::RayKind::Reflection)
+        .unwrap();
     assert!((child.direction.unwrap() - r).length() < 1e-12);
 }
 
@@ -217,7 +266,10 @@ fn reflection_cut_by_max_depth_in_lesson_8() {
         .filter(|v| v.starts_with("not traced"))
         .collect();
     assert!(cut.iter().any(|v| v.contains("max_depth = 4")), "{cut:?}");
-    assert!(cut.iter().any(|v| v.contains("< MinWeight = 0.0500")), "{cut:?}");
+    assert!(
+        cut.iter().any(|v| v.contains("< MinWeight = 0.0500")),
+        "{cut:?}"
+    );
     insta::assert_snapshot!("recursion_08_65_61", cut.join("\n"));
 }
 
@@ -236,11 +288,19 @@ fn refraction_of_lesson_7_obeys_snell() {
     assert!(traced.len() >= 2);
     for step in traced {
         let sides = &calc(step, "ηi sin θi").value;
-        assert!(close(sides[0], sides[1]), "Snell: {} = {}", sides[0], sides[1]);
+        assert!(
+            close(sides[0], sides[1]),
+            "Snell: {} = {}",
+            sides[0],
+            sides[1]
+        );
         let eta = &calc(step, "ηi, ηt").value;
         let cos_i = calc(step, "cos θi").value[0];
         let k = calc(step, "k = ").value[0];
-        assert!(close(k, 1.0 - (eta[0] / eta[1]).powi(2) * (1.0 - cos_i * cos_i)));
+        assert!(close(
+            k,
+            1.0 - (eta[0] / eta[1]).powi(2) * (1.0 - cos_i * cos_i)
+        ));
     }
 }
 
@@ -250,7 +310,11 @@ fn total_internal_reflection_in_the_glass_cube() {
     let e = explained(&scene, 40, 10);
     let tir: Vec<_> = steps(&e, Stage::Refraction)
         .into_iter()
-        .filter(|s| s.verdict.as_deref().is_some_and(|v| v.contains("total internal reflection")))
+        .filter(|s| {
+            s.verdict
+                .as_deref()
+                .is_some_and(|v| v.contains("total internal reflection"))
+        })
         .collect();
     assert!(!tir.is_empty());
     let step = tir[0];
@@ -269,7 +333,10 @@ fn total_internal_reflection_in_the_glass_cube() {
 fn checker_texture_of_lesson_9() {
     let scene = load("lessons/09-textures.json");
     let e = explained(&scene, 30, 105);
-    insta::assert_snapshot!("texture_09_30_105", to_text(&e.clone().only(&[Stage::Texture])));
+    insta::assert_snapshot!(
+        "texture_09_30_105",
+        to_text(&e.clone().only(&[Stage::Texture]))
+    );
     let step = steps(&e, Stage::Texture)[0];
     let uv = &step.calcs[0].value;
     // Independently: size 1, even = red where ⌊u⌋ + ⌊v⌋ is even.
@@ -294,14 +361,29 @@ fn the_sum_equals_the_rendered_pixel() {
     for (name, x, y) in cases {
         let scene = load(name);
         let e = explained(&scene, x, y);
-        let (image, NoRecorder) = render::<NoRecorder>(&Tracer::new(&scene), RenderOptions::default()).unwrap();
+        let (image, NoRecorder) =
+            render::<NoRecorder>(&Tracer::new(&scene), RenderOptions::default()).unwrap();
         let last = e.steps.last().unwrap();
         assert_eq!(last.stage, Stage::Sum);
         let v = &last.calcs[0].value;
-        assert_eq!(Color::new(v[0], v[1], v[2]), image.get(x, y), "{name} {x},{y}");
-        assert!(e.steps.iter().all(|s| s.note.as_deref().is_none_or(|n| !n.contains("colour"))), "{name}: sums agree");
+        assert_eq!(
+            Color::new(v[0], v[1], v[2]),
+            image.get(x, y),
+            "{name} {x},{y}"
+        );
+        assert!(
+            e.steps
+                .iter()
+                .all(|s| s.note.as_deref().is_none_or(|n| !n.contains("colour"))),
+            "{name}: sums agree"
+        );
         // The first viewing ray's sum step is color = Il + Ks·Is + Kt·It with the tree's numbers.
-        let sum = e.steps.iter().rev().find(|s| s.ray == "viewing" && s.stage == Stage::Sum).unwrap();
+        let sum = e
+            .steps
+            .iter()
+            .rev()
+            .find(|s| s.ray == "viewing" && s.stage == Stage::Sum)
+            .unwrap();
         if let Some(c) = sum.calcs.first() {
             assert_eq!(c.formula, "color = Il + Ks·Is + Kt·It");
         }
@@ -328,7 +410,10 @@ fn the_committed_stage_strip_is_current() {
     let committed = image::open(root().join("lessons/images/stages-whitted-1980.png"))
         .unwrap()
         .to_rgb8();
-    assert_eq!((committed.width(), committed.height()), (sheet.width, sheet.height));
+    assert_eq!(
+        (committed.width(), committed.height()),
+        (sheet.width, sheet.height)
+    );
     let worst = committed
         .as_raw()
         .iter()
@@ -337,4 +422,31 @@ fn the_committed_stage_strip_is_current() {
         .max()
         .unwrap();
     assert!(worst <= 1, "the strip differs by {worst}/255: run `whitted stages scenes/whitted-1980.json --width 200 --height 150 -o lessons/images/stages-whitted-1980.png`");
+}
+
+/// Every function a lesson names as `` `src/file.rs: name` `` exists in that file.
+#[test]
+fn functions_named_in_the_lessons_exist() {
+    let mut named = 0;
+    for entry in std::fs::read_dir(root().join("lessons")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "md") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        for piece in text.split('`').skip(1).step_by(2) {
+            let Some((file, function)) = piece.split_once(".rs: ") else {
+                continue;
+            };
+            let file = format!("{file}.rs");
+            let name = function.rsplit("::").next().unwrap();
+            let source = std::fs::read_to_string(root().join(&file))
+                .unwrap_or_else(|e| panic!("{}: {file}: {e}", path.display()));
+            let found = whitted::explain::formulas::doc_comment_of(&source, name).is_some()
+                || source.contains(&format!("pub struct {name}"));
+            assert!(found, "{}: no {function} in {file}", path.display());
+            named += 1;
+        }
+    }
+    assert!(named >= 20, "the lessons name {named} functions");
 }

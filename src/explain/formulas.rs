@@ -272,8 +272,9 @@ pub fn doc_comment_of(source: &str, name: &str) -> Option<String> {
         let line = line.trim_start();
         let line = line.strip_prefix("pub ").unwrap_or(line);
         let line = line.strip_prefix("pub(crate) ").unwrap_or(line);
-        line.strip_prefix("fn ")
-            .is_some_and(|rest| rest.starts_with(name) && rest[name.len()..].starts_with(['(', '<']))
+        line.strip_prefix("fn ").is_some_and(|rest| {
+            rest.starts_with(name) && rest[name.len()..].starts_with(['(', '<'])
+        })
     })?;
     let mut doc = Vec::new();
     for line in lines[..at].iter().rev() {

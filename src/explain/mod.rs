@@ -121,7 +121,10 @@ impl Explanation {
 #[must_use]
 pub fn num(x: f64) -> String {
     let s = format!("{x:.4}");
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         s.trim_start_matches('-').to_string()
     } else {
         s
@@ -271,20 +274,30 @@ impl Walker<'_> {
             return;
         };
         let e = node.origin;
-        let ray = Ray { origin: e, direction: d };
+        let ray = Ray {
+            origin: e,
+            direction: d,
+        };
         for (index, object) in self.scene.objects.iter().enumerate() {
             let traced = object.shape.intersect(&ray, f64::INFINITY, self.kernels);
             let name = &object.name;
             match &object.shape {
-                Shape::Sphere(s) => self.sphere_test(path, name, index, &ray, s, traced.map(|h| h.t)),
+                Shape::Sphere(s) => {
+                    self.sphere_test(path, name, index, &ray, s, traced.map(|h| h.t))
+                }
                 Shape::Polygon(p) => {
                     self.polygon_test(path, name, &ray, p, traced.map(|h| h.t));
                 }
             }
         }
         let hit = node.hit.as_ref();
-        let any_sphere = (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == Stage::Sphere);
-        let miss_stage = if any_sphere { Stage::Sphere } else { Stage::Polygon };
+        let any_sphere =
+            (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == Stage::Sphere);
+        let miss_stage = if any_sphere {
+            Stage::Sphere
+        } else {
+            Stage::Polygon
+        };
         let stage = hit.map_or(miss_stage, |h| self.shape_stage(h.object_index));
         match hit {
             None => self.push(
@@ -461,25 +474,19 @@ impl Walker<'_> {
             let lecture = [(-q.b - root) / 2.0, (-q.b + root) / 2.0];
             (t, lecture)
         });
-        let note = match (kept, disc >= 0.0) {
-            (Some((t, lecture)), _) => {
-                let nearest = if (t - lecture[0]).abs() <= (t - lecture[1]).abs() {
-                    lecture[0]
-                } else {
-                    lecture[1]
-                };
-                (t != nearest).then(|| {
-                    format!(
-                        "the tracer's stable roots give t = {t:.12}, {:.1e} from the formula above",
-                        t - nearest
-                    )
-                })
-            }
-            (None, true) if (-q.b + disc.sqrt()) / 2.0 > 0.0 && (-q.b - disc.sqrt()) / 2.0 > 0.0 => {
-                None
-            }
-            _ => None,
-        };
+        let note = kept.and_then(|(t, lecture)| {
+            let nearest = if (t - lecture[0]).abs() <= (t - lecture[1]).abs() {
+                lecture[0]
+            } else {
+                lecture[1]
+            };
+            (t != nearest).then(|| {
+                format!(
+                    "the tracer's stable roots give t = {t:.12}, {:.1e} from the formula above",
+                    t - nearest
+                )
+            })
+        });
         self.push(
             Stage::Sphere,
             path,
@@ -516,7 +523,12 @@ impl Walker<'_> {
                 vec3(n),
                 values(n),
             ),
-            calc("d · n", format!("{} · {}", vec3(d), vec3(n)), num(dn), vec![dn]),
+            calc(
+                "d · n",
+                format!("{} · {}", vec3(d), vec3(n)),
+                num(dn),
+                vec![dn],
+            ),
         ];
         let mut inside_all = false;
         let verdict;
@@ -538,13 +550,21 @@ impl Walker<'_> {
             ));
             if t <= 0.0 || traced.is_none() && t.abs() < 1e-9 {
                 verdict = if t <= 0.0 {
-                    format!("t = {} ≤ 0: the plane is behind the ray's origin: no hit", num(t))
+                    format!(
+                        "t = {} ≤ 0: the plane is behind the ray's origin: no hit",
+                        num(t)
+                    )
                 } else {
                     "t ≈ 0: the ray starts on this polygon: no hit".to_string()
                 };
             } else {
                 let pt = e + t * d;
-                calcs.push(calc("pt = e + t d", format!("{} + {}·{}", vec3(e), num(t), vec3(d)), vec3(pt), values(pt)));
+                calcs.push(calc(
+                    "pt = e + t d",
+                    format!("{} + {}·{}", vec3(e), num(t), vec3(d)),
+                    vec3(pt),
+                    values(pt),
+                ));
                 let count = p.vertices.len();
                 let mut outside = None;
                 for i in 0..count {
@@ -564,7 +584,11 @@ impl Walker<'_> {
                         format!(
                             "{} {}",
                             num(side),
-                            if side >= 0.0 { "≥ 0: inside" } else { "< 0: outside" }
+                            if side >= 0.0 {
+                                "≥ 0: inside"
+                            } else {
+                                "< 0: outside"
+                            }
                         ),
                         vec![side],
                     ));
@@ -582,7 +606,10 @@ impl Walker<'_> {
         let lecture_hit = inside_all;
         let note = match (lecture_hit, traced) {
             (true, None) => Some("the tracer's watertight test finds no hit here".to_string()),
-            (false, Some(t)) => Some(format!("the tracer's watertight test hits at t = {}", num(t))),
+            (false, Some(t)) => Some(format!(
+                "the tracer's watertight test hits at t = {}",
+                num(t)
+            )),
             _ => None,
         };
         self.push(
@@ -718,7 +745,12 @@ impl Walker<'_> {
             "the ambient term".to_string(),
             vec![calc(
                 fa.text,
-                format!("{} · {} · {}", vec3(scene.ambient), num(material.kd), vec3(c)),
+                format!(
+                    "{} · {} · {}",
+                    vec3(scene.ambient),
+                    num(material.kd),
+                    vec3(c)
+                ),
                 vec3(amb),
                 values(amb),
             )],
@@ -741,7 +773,12 @@ impl Walker<'_> {
                         vec3(l),
                         values(l),
                     ),
-                    calc("N · L", format!("{} · {}", vec3(n), vec3(l)), num(nl), vec![nl]),
+                    calc(
+                        "N · L",
+                        format!("{} · {}", vec3(n), vec3(l)),
+                        num(nl),
+                        vec![nl],
+                    ),
                 ];
                 if nl <= 0.0 {
                     self.push(
@@ -750,7 +787,9 @@ impl Walker<'_> {
                         Some(formula("shadow.facing")),
                         format!("light {index}"),
                         calcs,
-                        Some("no shadow ray: N · L ≤ 0, the light is behind the surface".to_string()),
+                        Some(
+                            "no shadow ray: N · L ≤ 0, the light is behind the surface".to_string(),
+                        ),
                         None,
                     );
                     continue;
@@ -801,7 +840,9 @@ impl Walker<'_> {
                         Some(formula("shading.local")),
                         format!("light {index}"),
                         Vec::new(),
-                        Some("no light reaches the point: only the ambient term is left".to_string()),
+                        Some(
+                            "no light reaches the point: only the ambient term is left".to_string(),
+                        ),
                         None,
                     );
                     continue;
@@ -840,14 +881,25 @@ impl Walker<'_> {
                             } else if rv <= 0.0 {
                                 format!("R · V = {} ≤ 0", num(rv))
                             } else {
-                                format!("{} · {}^{}", num(material.specular), num(rv), num(material.shininess))
+                                format!(
+                                    "{} · {}^{}",
+                                    num(material.specular),
+                                    num(rv),
+                                    num(material.shininess)
+                                )
                             },
                             num(high),
                             vec![high],
                         ),
                         calc(
                             "Sj · Ij · (diffuse + highlight)",
-                            format!("{} · {} · ({} + {})", num(s), vec3(light.color), vec3(diff), num(high)),
+                            format!(
+                                "{} · {} · ({} + {})",
+                                num(s),
+                                vec3(light.color),
+                                vec3(diff),
+                                num(high)
+                            ),
                             vec3(term),
                             values(term),
                         ),
@@ -877,7 +929,12 @@ impl Walker<'_> {
             path,
             Some(fl),
             "the local intensity".to_string(),
-            vec![calc("Il = ambient + Σ light terms", sum_terms.join(" + "), vec3(il), values(il))],
+            vec![calc(
+                "Il = ambient + Σ light terms",
+                sum_terms.join(" + "),
+                vec3(il),
+                values(il),
+            )],
             None,
             note,
         );
@@ -914,7 +971,10 @@ impl Walker<'_> {
                 None,
                 "what the ray brings back".to_string(),
                 Vec::new(),
-                Some(format!("missed: it returns the background {}", vec3(node.color))),
+                Some(format!(
+                    "missed: it returns the background {}",
+                    vec3(node.color)
+                )),
                 None,
             );
             return;
@@ -982,7 +1042,14 @@ impl Walker<'_> {
                             values(r),
                         ),
                     );
-                    format!("traced with {ks_text}{}", if tir { ": total internal reflection sends the refracted share along the reflection" } else { "" })
+                    format!(
+                        "traced with {ks_text}{}",
+                        if tir {
+                            ": total internal reflection sends the refracted share along the reflection"
+                        } else {
+                            ""
+                        }
+                    )
                 };
                 self.push(
                     Stage::Reflection,
@@ -1025,7 +1092,8 @@ impl Walker<'_> {
             color += kt * it;
         }
         let f = formula("recursion.sum");
-        let note = (color != node.color).then(|| format!("the tracer's colour: {}", vec3(node.color)));
+        let note =
+            (color != node.color).then(|| format!("the tracer's colour: {}", vec3(node.color)));
         self.push(
             Stage::Sum,
             path,
@@ -1033,7 +1101,14 @@ impl Walker<'_> {
             "what the ray brings back".to_string(),
             vec![calc(
                 f.text,
-                format!("{} + {}·{} + {}·{}", vec3(il), num(ks), vec3(is), num(kt), vec3(it)),
+                format!(
+                    "{} + {}·{} + {}·{}",
+                    vec3(il),
+                    num(ks),
+                    vec3(is),
+                    num(kt),
+                    vec3(it)
+                ),
                 vec3(color),
                 values(color),
             )],
@@ -1042,7 +1117,13 @@ impl Walker<'_> {
         );
     }
 
-    fn refraction_step(&mut self, node: &RayNode, child: &RayNode, path: &str, material: &Material) {
+    fn refraction_step(
+        &mut self,
+        node: &RayNode,
+        child: &RayNode,
+        path: &str,
+        material: &Material,
+    ) {
         let Some(hit) = &node.hit else { return };
         let d = node.direction.unwrap_or(Vec3::Z);
         let n = hit.normal;
@@ -1075,7 +1156,13 @@ impl Walker<'_> {
         let k = refraction_radicand(cos_i, eta_r);
         calcs.push(calc(
             "ηi, ηt, ηr = ηi / ηt",
-            format!("{}, {}, {} / {}", num(snell.eta_i), num(snell.eta_t), num(snell.eta_i), num(snell.eta_t)),
+            format!(
+                "{}, {}, {} / {}",
+                num(snell.eta_i),
+                num(snell.eta_t),
+                num(snell.eta_i),
+                num(snell.eta_t)
+            ),
             num(eta_r),
             vec![snell.eta_i, snell.eta_t, eta_r],
         ));
@@ -1106,7 +1193,15 @@ impl Walker<'_> {
             let t = ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).normalize();
             calcs.push(calc(
                 ft.text,
-                format!("[{}·{} − √{}] {} − {}·{}", num(eta_r), num(cos_i), num(k), vec3(n), num(eta_r), vec3(i)),
+                format!(
+                    "[{}·{} − √{}] {} − {}·{}",
+                    num(eta_r),
+                    num(cos_i),
+                    num(k),
+                    vec3(n),
+                    num(eta_r),
+                    vec3(i)
+                ),
                 vec3(t),
                 values(t),
             ));
@@ -1116,11 +1211,20 @@ impl Walker<'_> {
             let (left, right) = (snell.eta_i * sin_i, snell.eta_t * sin_t);
             calcs.push(calc(
                 formula("refraction.snell").text,
-                format!("{} · {} = {} · {}", num(snell.eta_i), num(sin_i), num(snell.eta_t), num(sin_t)),
+                format!(
+                    "{} · {} = {} · {}",
+                    num(snell.eta_i),
+                    num(sin_i),
+                    num(snell.eta_t),
+                    num(sin_t)
+                ),
                 format!("{} = {}", num(left), num(right)),
                 vec![left, right],
             ));
-            if let Some(traced) = child.direction.filter(|&traced| (traced - t).length() > 1e-12) {
+            if let Some(traced) = child
+                .direction
+                .filter(|&traced| (traced - t).length() > 1e-12)
+            {
                 note = Some(format!("the tracer's T = {}", vec3(traced)));
             }
             format!("{side}: k = {} ≥ 0, the refraction ray is traced", num(k))
@@ -1157,7 +1261,8 @@ pub fn explain(tracer: &Tracer<'_>, tree: &PixelTree) -> Explanation {
     let n = tree.samples.len() as f64;
     let sum: Color = tree.samples.iter().map(|s| s.color).sum();
     let average = sum / n;
-    let note = (average != tree.color).then(|| format!("the tracer's pixel colour: {}", vec3(tree.color)));
+    let note =
+        (average != tree.color).then(|| format!("the tracer's pixel colour: {}", vec3(tree.color)));
     walker.steps.push(Step {
         stage: Stage::Sum,
         ray: "pixel".to_string(),
