@@ -450,3 +450,62 @@ fn functions_named_in_the_lessons_exist() {
     }
     assert!(named >= 20, "the lessons name {named} functions");
 }
+
+#[test]
+fn markdown_shows_the_tex_formula_and_the_numbers() {
+    let scene = load("lessons/02-sphere.json");
+    let e = explained(&scene, 80, 60).only(&[Stage::Sphere]);
+    let md = whitted::explain::to_markdown(&e);
+    assert!(md.contains("$$ A = x_d^2 + y_d^2 + z_d^2"));
+    insta::assert_snapshot!("markdown_02_80_60", md);
+}
+
+fn whitted_cmd(args: &[&str], folder: &Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args(args)
+        .current_dir(folder)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_commands_fail_cleanly_on_bad_input() {
+    let folder = std::env::temp_dir().join(format!("whitted-explain-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let scene = root().join("scenes/lessons/02-sphere.json");
+    let scene = scene.to_str().unwrap();
+    let outside = whitted_cmd(&["explain", scene, "--pixel", "160,0"], &folder);
+    assert_eq!(outside.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&outside.stderr).starts_with("error: pixel 160,0 is outside"));
+    let missing = whitted_cmd(&["explain", "nope.json", "--pixel", "0,0"], &folder);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("nope.json"));
+    let nowhere = whitted_cmd(&["stages", scene, "-o", "no/such/folder/s.png"], &folder);
+    assert_eq!(nowhere.status.code(), Some(1));
+    let made = whitted_cmd(
+        &[
+            "stages", scene, "--width", "40", "--height", "30", "-o", "s.png",
+        ],
+        &folder,
+    );
+    assert_eq!(made.status.code(), Some(0));
+    let strip = image::open(folder.join("s.png")).unwrap();
+    // Hit or miss, local, + shadows: three 40-pixel panels with 4-pixel gaps.
+    assert_eq!(
+        (strip.width(), strip.height()),
+        (3 * 40 + 4 * 4, 30 + 13 + 8)
+    );
+    let json = whitted_cmd(
+        &[
+            "explain", scene, "--pixel", "80,60", "--format", "json", "--stage", "sum",
+        ],
+        &folder,
+    );
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert!(value["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|s| s["stage"] == "sum"));
+    let _ = std::fs::remove_dir_all(&folder);
+}

@@ -661,13 +661,29 @@ impl Walker<'_> {
                 num(uv.y),
                 vec![uv.y],
             ));
-        } else {
-            calcs.push(calc(
-                "(u, v) = ((p − p0) · û, (p − p0) · v̂)  or the vertices' uv interpolated",
-                String::new(),
-                format!("({}, {})", num(uv.x), num(uv.y)),
-                vec![uv.x, uv.y],
-            ));
+        } else if let Shape::Polygon(poly) = &self.scene.objects[hit.object_index].shape {
+            if poly.uvs.is_some() {
+                calcs.push(calc(
+                    "(u, v) = the vertices' uv, interpolated at p",
+                    String::new(),
+                    format!("({}, {})", num(uv.x), num(uv.y)),
+                    vec![uv.x, uv.y],
+                ));
+            } else {
+                let rel = hit.point - poly.vertices[0];
+                calcs.push(calc(
+                    "(u, v) = ((p − p0) · û, (p − p0) · v̂)",
+                    format!(
+                        "({} · {}, {} · {})",
+                        vec3(rel),
+                        vec3(poly.u_axis),
+                        vec3(rel),
+                        vec3(poly.v_axis)
+                    ),
+                    format!("({}, {})", num(uv.x), num(uv.y)),
+                    vec![uv.x, uv.y],
+                ));
+            }
         }
         let id = match texture {
             Texture::Checker { even, odd, size } => {
@@ -1270,12 +1286,15 @@ pub fn explain(tracer: &Tracer<'_>, tree: &PixelTree) -> Explanation {
         title: "the pixel's colour".to_string(),
         calcs: vec![calc(
             "pixel = average of its viewing rays' colours",
-            tree.samples
-                .iter()
-                .map(|s| vec3(s.color))
-                .collect::<Vec<_>>()
-                .join(" + ")
-                + &format!(" / {}", tree.samples.len()),
+            format!(
+                "({}) / {}",
+                tree.samples
+                    .iter()
+                    .map(|s| vec3(s.color))
+                    .collect::<Vec<_>>()
+                    .join(" + "),
+                tree.samples.len()
+            ),
             vec3(average),
             values(average),
         )],
@@ -1402,4 +1421,29 @@ mod tests {
         assert_eq!(num(-0.5), "-0.5000");
         assert_eq!(vec3(Vec3::new(1.0, -0.0, 2.5)), "(1.0000, 0.0000, 2.5000)");
     }
+}
+
+/// The coding answers of the lessons, compiled and run as doctests so that they cannot rot.
+#[cfg(doctest)]
+mod lesson_answers {
+    #[doc = include_str!("../../lessons/answers/00-notation.md")]
+    struct Answers00;
+    #[doc = include_str!("../../lessons/answers/01-camera-and-viewing-rays.md")]
+    struct Answers01;
+    #[doc = include_str!("../../lessons/answers/02-ray-sphere-intersection.md")]
+    struct Answers02;
+    #[doc = include_str!("../../lessons/answers/03-ray-polygon-intersection.md")]
+    struct Answers03;
+    #[doc = include_str!("../../lessons/answers/04-local-illumination.md")]
+    struct Answers04;
+    #[doc = include_str!("../../lessons/answers/05-shadows.md")]
+    struct Answers05;
+    #[doc = include_str!("../../lessons/answers/06-reflection.md")]
+    struct Answers06;
+    #[doc = include_str!("../../lessons/answers/07-refraction.md")]
+    struct Answers07;
+    #[doc = include_str!("../../lessons/answers/08-recursion-and-the-ray-tree.md")]
+    struct Answers08;
+    #[doc = include_str!("../../lessons/answers/09-textures.md")]
+    struct Answers09;
 }
