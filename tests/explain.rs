@@ -509,3 +509,48 @@ fn the_commands_fail_cleanly_on_bad_input() {
         .all(|s| s["stage"] == "sum"));
     let _ = std::fs::remove_dir_all(&folder);
 }
+
+/// Each lesson has a figure, a checked command, at least three exercises and its answers.
+#[test]
+fn every_lesson_has_a_figure_commands_exercises_and_answers() {
+    let mut lessons = 0;
+    for entry in std::fs::read_dir(root().join("lessons")).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        if !name.ends_with(".md") || name == "README.md" {
+            continue;
+        }
+        lessons += 1;
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.contains("```console\n$ whitted "),
+            "{name}: no checked command"
+        );
+        let exercises = text
+            .split("## Exercises")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{name}: no exercises"));
+        for n in ["1. ", "2. ", "3. "] {
+            assert!(
+                exercises.contains(&format!("\n{n}")),
+                "{name}: exercise {n}missing"
+            );
+        }
+        assert!(
+            root().join("lessons/answers").join(&name).is_file(),
+            "{name}: no answers"
+        );
+        if name != "00-notation.md" {
+            let figure = text
+                .split("](images/")
+                .nth(1)
+                .unwrap_or_else(|| panic!("{name}: no figure"));
+            let file = figure.split(')').next().unwrap();
+            assert!(
+                root().join("lessons/images").join(file).is_file(),
+                "{name}: {file} missing"
+            );
+        }
+    }
+    assert_eq!(lessons, 10);
+}

@@ -1284,20 +1284,29 @@ pub fn explain(tracer: &Tracer<'_>, tree: &PixelTree) -> Explanation {
         ray: "pixel".to_string(),
         formula: None,
         title: "the pixel's colour".to_string(),
-        calcs: vec![calc(
-            "pixel = average of its viewing rays' colours",
-            format!(
-                "({}) / {}",
-                tree.samples
-                    .iter()
-                    .map(|s| vec3(s.color))
-                    .collect::<Vec<_>>()
-                    .join(" + "),
-                tree.samples.len()
-            ),
-            vec3(average),
-            values(average),
-        )],
+        calcs: vec![if tree.samples.len() == 1 {
+            calc(
+                "pixel = the colour of its one viewing ray",
+                String::new(),
+                vec3(average),
+                values(average),
+            )
+        } else {
+            calc(
+                "pixel = average of its viewing rays' colours",
+                format!(
+                    "({}) / {}",
+                    tree.samples
+                        .iter()
+                        .map(|s| vec3(s.color))
+                        .collect::<Vec<_>>()
+                        .join(" + "),
+                    tree.samples.len()
+                ),
+                vec3(average),
+                values(average),
+            )
+        }],
         verdict: None,
         note,
     });
