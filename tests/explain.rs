@@ -554,3 +554,49 @@ fn every_lesson_has_a_figure_commands_exercises_and_answers() {
     }
     assert_eq!(lessons, 10);
 }
+
+/// Every pixel of every shipped scene, at 16×12: no panic, only finite numbers, and the
+/// explanation's last step is the rendered pixel.
+#[test]
+fn every_pixel_of_every_scene_explains_to_its_colour() {
+    let mut names = vec![
+        "whitted-1980.json".to_string(),
+        "cornell.json".to_string(),
+        "glass-cube.json".to_string(),
+        "shadows.json".to_string(),
+        "textures.json".to_string(),
+    ];
+    for entry in std::fs::read_dir(root().join("scenes/lessons")).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        names.push(format!("lessons/{name}"));
+    }
+    for name in names {
+        let scene = load(&name).with_size(16, 12);
+        let tracer = Tracer::new(&scene);
+        let (image, NoRecorder) = render::<NoRecorder>(&tracer, RenderOptions::default()).unwrap();
+        let pixels: Vec<_> = (0..12).flat_map(|y| (0..16).map(move |x| (x, y))).collect();
+        for (tree, &(x, y)) in trace_pixels(&tracer, &pixels).iter().zip(&pixels) {
+            let e = explain(&tracer, tree);
+            for step in &e.steps {
+                for c in &step.calcs {
+                    assert!(c.value.iter().all(|v| v.is_finite()), "{name} {x},{y}");
+                    assert!(
+                        !c.result.contains("NaN") && !c.result.contains("inf"),
+                        "{name} {x},{y}"
+                    );
+                }
+            }
+            let v = &e.steps.last().unwrap().calcs[0].value;
+            assert_eq!(
+                Color::new(v[0], v[1], v[2]),
+                image.get(x, y),
+                "{name} {x},{y}"
+            );
+            let sums_agree = e
+                .steps
+                .iter()
+                .all(|s| s.stage != Stage::Sum || s.note.is_none());
+            assert!(sums_agree, "{name} {x},{y}: a sum differs from the tree");
+        }
+    }
+}
