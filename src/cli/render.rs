@@ -48,6 +48,66 @@ pub struct RenderArgs {
     /// Write the --trace-region trees as JSON Lines (one pixel per line) to this file.
     #[arg(long)]
     pub tree_jsonl: Option<PathBuf>,
+    /// Write each --trace pixel's tree as an SVG picture. With one --trace, to this file;
+    /// with several, one file per pixel, named after it: trees.svg becomes
+    /// trees-X-Y.svg.
+    #[arg(long)]
+    pub tree_svg: Option<PathBuf>,
+    /// Also write a copy of the PNG with each --trace pixel framed (white inside black),
+    /// to find the traced pixels in the picture.
+    #[arg(long)]
+    pub mark: Option<PathBuf>,
+}
+
+/// The SVG file of each traced pixel: `path` itself for a single pixel, otherwise
+/// `path` with `-X-Y` added to its name (`trees.svg` → `trees-100-150.svg`).
+#[must_use]
+pub fn tree_svg_paths(path: &Path, pixels: &[(u32, u32)]) -> Vec<PathBuf> {
+    if pixels.len() == 1 {
+        return vec![path.to_path_buf()];
+    }
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "tree".into(), |s| s.to_string_lossy().into_owned());
+    let extension = path
+        .extension()
+        .map_or_else(|| "svg".into(), |e| e.to_string_lossy().into_owned());
+    pixels
+        .iter()
+        .map(|(x, y)| path.with_file_name(format!("{stem}-{x}-{y}.{extension}")))
+        .collect()
+}
+
+/// A usage error if two outputs of one run are the same file (one would overwrite the
+/// other).
+pub(super) fn check_distinct(paths: &[&PathBuf]) -> Result<()> {
+    for (i, a) in paths.iter().enumerate() {
+        if let Some(b) = paths[i + 1..].iter().find(|b| same_file(a, b)) {
+            return Err(Error::Usage(format!(
+                "{} is given for two outputs; each output needs its own file",
+                b.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    if a == b {
+        return true;
+    }
+    // Different spellings of one file (./a.png and a.png) once the folder exists.
+    let canonical = |p: &Path| {
+        let folder = match p.parent() {
+            Some(f) if !f.as_os_str().is_empty() => f.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        folder
+            .canonicalize()
+            .ok()
+            .zip(p.file_name().map(PathBuf::from))
+    };
+    matches!((canonical(a), canonical(b)), (Some(x), Some(y)) if x == y)
 }
 
 #[derive(Serialize)]
@@ -106,20 +166,35 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             ));
         }
     }
-    if args.tree_json.is_some() && args.trace.is_empty() {
-        return Err(Error::Usage(
-            "--tree-json needs at least one --trace X,Y".into(),
-        ));
+    for (option, given) in [
+        ("--tree-json", args.tree_json.is_some()),
+        ("--tree-svg", args.tree_svg.is_some()),
+        ("--mark", args.mark.is_some()),
+    ] {
+        if given && args.trace.is_empty() {
+            return Err(Error::Usage(format!(
+                "{option} needs at least one --trace X,Y"
+            )));
+        }
     }
-    for path in [
+    let svg_paths = args
+        .tree_svg
+        .as_deref()
+        .map(|path| tree_svg_paths(path, &args.trace))
+        .unwrap_or_default();
+    let outputs: Vec<&PathBuf> = [
         Some(&output),
         args.stats_json.as_ref(),
         args.tree_json.as_ref(),
         args.tree_jsonl.as_ref(),
+        args.mark.as_ref(),
     ]
     .into_iter()
     .flatten()
-    {
+    .chain(&svg_paths)
+    .collect();
+    check_distinct(&outputs)?;
+    for path in &outputs {
         output::atomic::check_writable(path)?;
     }
     let loaded = Instant::now();
@@ -139,11 +214,21 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let traced = Instant::now();
 
     output::png::write_png(&image, &output, args.srgb)?;
+    if let Some(path) = &args.mark {
+        let mut rgb = output::png::to_rgb8(&image, args.srgb);
+        output::mark::mark_pixels(&mut rgb, image.width, image.height, &args.trace);
+        let bytes = output::png::encode_png(image.width, image.height, &rgb, path)?;
+        output::atomic::write_atomic(path, &bytes)?;
+    }
     if !args.trace.is_empty() {
         let trees = trace_pixels(&tracer, &args.trace);
         if let Some(path) = &args.tree_json {
             output::atomic::write_atomic(path, output::json::to_pretty(&trees)?.as_bytes())?;
-        } else {
+        }
+        for (tree, path) in trees.iter().zip(&svg_paths) {
+            output::atomic::write_atomic(path, output::svg::tree_svg(tree, &scene).as_bytes())?;
+        }
+        if args.tree_json.is_none() && args.tree_svg.is_none() {
             for tree in &trees {
                 print!("{}", output::text::tree_text(tree));
             }

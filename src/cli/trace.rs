@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::render::check_distinct;
 use super::{check_pixel, parse_pixel, SceneArgs};
 use crate::error::Result;
 use crate::output;
@@ -21,6 +22,10 @@ pub struct TraceArgs {
     /// Write the tree as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Write the tree as an SVG picture to this file: the tree beside the scene slice
+    /// (the plane of the viewing ray and the camera's up vector).
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
 }
 
 /// Runs `whitted trace`.
@@ -30,7 +35,12 @@ pub struct TraceArgs {
 pub fn run(args: &TraceArgs) -> Result<()> {
     let scene = args.scene.load()?;
     check_pixel(&scene, args.pixel)?;
-    if let Some(path) = &args.json {
+    let outputs: Vec<&PathBuf> = [args.json.as_ref(), args.svg.as_ref()]
+        .into_iter()
+        .flatten()
+        .collect();
+    check_distinct(&outputs)?;
+    for path in &outputs {
         output::atomic::check_writable(path)?;
     }
     let tracer = args.scene.tracer(&scene);
@@ -39,6 +49,9 @@ pub fn run(args: &TraceArgs) -> Result<()> {
     print!("{}", output::text::tree_text(tree));
     if let Some(path) = &args.json {
         output::atomic::write_atomic(path, output::json::to_pretty(tree)?.as_bytes())?;
+    }
+    if let Some(path) = &args.svg {
+        output::atomic::write_atomic(path, output::svg::tree_svg(tree, &scene).as_bytes())?;
     }
     Ok(())
 }

@@ -3,5 +3,7 @@
 
 pub mod atomic;
 pub mod json;
+pub mod mark;
 pub mod png;
+pub mod svg;
 pub mod text;

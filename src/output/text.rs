@@ -18,7 +18,7 @@ fn vector(v: Vec3) -> String {
 #[must_use]
 pub fn node_line(node: &RayNode) -> String {
     let mut line = format!(
-        "{} (depth {}, weight {:.4})",
+        "{} (depth {}, weight {})",
         node.kind.name(),
         node.depth,
         trim(node.weight)
@@ -78,8 +78,18 @@ pub fn node_line(node: &RayNode) -> String {
     line
 }
 
+/// `x` with four decimals, or six when it is small (a weight near `min_weight`), or in
+/// exponent form when it is smaller still; trailing zeros removed.
 fn trim(x: f64) -> String {
-    let text = format!("{x:.4}");
+    let a = x.abs();
+    if a != 0.0 && a < 1e-4 {
+        return format!("{x:.3e}");
+    }
+    let text = if a != 0.0 && a < 0.01 {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.4}")
+    };
     let text = text.trim_end_matches('0').trim_end_matches('.');
     text.to_string()
 }
@@ -112,5 +122,20 @@ fn draw(out: &mut String, node: &RayNode, prefix: &str, last: bool) {
     let count = node.children.len();
     for (i, child) in node.children.iter().enumerate() {
         draw(out, child, &child_prefix, i + 1 == count);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_weights_keep_their_digits() {
+        assert_eq!(trim(1.0), "1");
+        assert_eq!(trim(0.08), "0.08");
+        assert_eq!(trim(0.005_76), "0.00576");
+        assert_eq!(trim(0.000_576), "0.000576");
+        assert_eq!(trim(0.000_057_6), "5.760e-5");
+        assert_eq!(trim(0.0), "0");
     }
 }

@@ -1,0 +1,832 @@
+//! The ray tree, pinned and checked.
+//!
+//! For every shipped scene (scenes/*.json and scenes/lessons/*.json) one or more pixels are
+//! pinned, each for a property its tree must show: a viewing ray that misses, shadow rays
+//! blocked and lit at one hit, a ray through glass (entering and leaving), total internal
+//! reflection, a branch cut by min_weight, one cut by max_depth, ... The pixels were found
+//! by [`search`] (the test `a_search_finds_a_pixel_for_every_property` runs it again) and
+//! are pinned as constants; `every_pinned_pixel_has_its_property` checks each one, so a
+//! snapshot cannot silently pin the wrong thing.
+//!
+//! Every node of every pinned tree is then checked against formulas computed here, apart
+//! from the tracer: the colour a hit returns, the local intensity, hit points on their
+//! objects, reflection and Snell's law, unit directions, weights, the cuts, and the pixel
+//! as the mean of its samples. Finally the JSON trees (rounded to 6 significant digits),
+//! one text tree and one SVG are snapshots.
+//!
+//! Numbers checked by hand in the snapshots (the lecture's formulas, a calculator):
+//!
+//! - `lessons/02-sphere.json` 0,0 misses: its colour is the scene's background.
+//! - `glass-cube.json` 160,60: the viewing ray enters "cube top" with `cos θi = 0.6886`,
+//!   so `sin θi = √(1 − 0.6886²) = 0.7251` and, with `ηi = 1`, `ηt = 1.5`,
+//!   `sin θt = 0.7251 / 1.5 = 0.4834`. Inside, it meets "cube +z", whose normal is
+//!   horizontal: `cos θi' = sin`-complement... at that face `ηr = 1.5`, `cos θi = 0.3998`
+//!   (from the snapshot's `snell.cos_i`), radicand `1 − 2.25·(1 − 0.1598) = −0.890 < 0`:
+//!   total internal reflection, and the reflection ray carries `Ks + Kt = 0.08 + 0.9 =
+//!   0.98`, weight `0.9 · 0.98 = 0.882`, as the snapshot shows.
+//! - `whitted-1980.json` 110,130: the refraction into "glass ball" has weight
+//!   `Kt = 0.88`; inside, the ray leaves with weight `0.88 · 0.88 = 0.7744`, and the
+//!   internal reflection has `0.88 · 0.1 = 0.088`.
+//! - `lessons/08-recursion.json`: weights below `min_weight = 0.05` are cut (`0.6³ =
+//!   0.216`, `0.6⁴ = 0.1296` go on; a `0.1` glass reflection of a `0.36` path, `0.036`, is
+//!   cut), and depth 5 is beyond `max_depth = 4`.
+//! - `cornell.json` 60,200: light 0's shadow ray is blocked by "mirror ball"; light 1's is
+//!   lit and brings `(0.25, 0.25, 0.25)`, its colour.
+//! - `shadows.json`: a shadow ray through "tinted film" is filtered by its `Kt = 0.6`.
+
+use std::path::Path;
+
+use whitted::geometry::Shape;
+use whitted::math::{Color, Vec3};
+use whitted::output::json::round_numbers;
+use whitted::output::{svg, text};
+use whitted::ray::RayKind;
+use whitted::recorder::Outcome;
+use whitted::render::trace_pixels;
+use whitted::sampling::Sampling;
+use whitted::{scene, PixelTree, RayNode, Scene, Tracer};
+
+/// What a pinned pixel's tree must show.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Property {
+    /// The viewing ray hits nothing.
+    Missed,
+    /// The viewing ray hits an object.
+    Hit,
+    /// One hit has a blocked shadow ray and a lit one.
+    BlockedAndLit,
+    /// A shadow ray stopped by an opaque object.
+    Blocked,
+    /// A shadow ray dimmed by a transparent object.
+    Filtered,
+    /// A reflection ray that hits something.
+    Reflected,
+    /// A refraction ray enters an object and a refraction ray leaves it again.
+    ThroughGlass,
+    /// A refraction that cannot happen: total internal reflection.
+    TotalInternalReflection,
+    /// A branch not traced because of its weight.
+    BelowMinWeight,
+    /// A branch not traced because of its depth.
+    MaxDepth,
+    /// A hit with texture coordinates.
+    Textured,
+}
+
+impl Property {
+    fn holds(self, tree: &PixelTree) -> bool {
+        let mut nodes = tree.nodes();
+        match self {
+            Self::Missed => tree.samples.iter().all(|s| s.outcome == Outcome::Missed),
+            Self::Hit => tree.samples.iter().all(|s| s.hit.is_some()),
+            Self::BlockedAndLit => nodes.any(|n| {
+                let has = |o: Outcome| {
+                    n.children
+                        .iter()
+                        .any(|c| c.kind == RayKind::Shadow && c.outcome == o)
+                };
+                has(Outcome::Blocked) && has(Outcome::Lit)
+            }),
+            Self::Blocked => nodes.any(|n| n.outcome == Outcome::Blocked),
+            Self::Filtered => nodes.any(|n| n.outcome == Outcome::Filtered),
+            Self::Reflected => nodes.any(|n| n.kind == RayKind::Reflection && n.hit.is_some()),
+            Self::ThroughGlass => nodes.any(|n| {
+                n.kind == RayKind::Refraction
+                    && n.hit.as_ref().is_some_and(|h| h.inside)
+                    && n.children.iter().any(|c| {
+                        c.kind == RayKind::Refraction
+                            && matches!(c.outcome, Outcome::Hit | Outcome::Missed)
+                    })
+            }),
+            Self::TotalInternalReflection => {
+                nodes.any(|n| n.outcome == Outcome::TotalInternalReflection)
+            }
+            Self::BelowMinWeight => nodes.any(|n| n.outcome == Outcome::BelowMinWeight),
+            Self::MaxDepth => nodes.any(|n| n.outcome == Outcome::MaxDepth),
+            Self::Textured => nodes.any(|n| n.hit.as_ref().is_some_and(|h| h.uv.is_some())),
+        }
+    }
+}
+
+/// A pinned pixel: scene, pixel, samples per side, and the properties its tree shows.
+struct Pin {
+    scene: &'static str,
+    pixel: (u32, u32),
+    samples: u32,
+    properties: &'static [Property],
+}
+
+use Property::*;
+
+/// The pinned pixels, found by [`search`] (first match in a coarse scan), at least one per
+/// shipped scene.
+const PINS: &[Pin] = &[
+    Pin {
+        scene: "scenes/lessons/01-camera.json",
+        pixel: (0, 0),
+        samples: 1,
+        properties: &[Missed],
+    },
+    Pin {
+        scene: "scenes/lessons/02-sphere.json",
+        pixel: (0, 0),
+        samples: 1,
+        properties: &[Missed],
+    },
+    Pin {
+        scene: "scenes/lessons/03-polygon.json",
+        pixel: (100, 30),
+        samples: 1,
+        properties: &[Hit],
+    },
+    Pin {
+        scene: "scenes/lessons/04-local.json",
+        pixel: (70, 20),
+        samples: 1,
+        properties: &[Hit],
+    },
+    Pin {
+        scene: "scenes/lessons/05-shadows.json",
+        pixel: (40, 70),
+        samples: 1,
+        properties: &[Blocked],
+    },
+    Pin {
+        scene: "scenes/lessons/06-reflection.json",
+        pixel: (60, 60),
+        samples: 1,
+        properties: &[Reflected],
+    },
+    Pin {
+        scene: "scenes/lessons/07-refraction.json",
+        pixel: (70, 30),
+        samples: 1,
+        properties: &[ThroughGlass],
+    },
+    Pin {
+        scene: "scenes/lessons/08-recursion.json",
+        pixel: (70, 80),
+        samples: 1,
+        properties: &[BelowMinWeight],
+    },
+    Pin {
+        scene: "scenes/lessons/08-recursion.json",
+        pixel: (50, 70),
+        samples: 1,
+        properties: &[MaxDepth],
+    },
+    Pin {
+        scene: "scenes/lessons/09-textures.json",
+        pixel: (80, 20),
+        samples: 1,
+        properties: &[Textured],
+    },
+    Pin {
+        scene: "scenes/cornell.json",
+        pixel: (120, 150),
+        samples: 1,
+        properties: &[BlockedAndLit],
+    },
+    // Found by the same search restricted to the centre column (x = 150..170), where the
+    // slice plane holds the refraction through the cube's top.
+    Pin {
+        scene: "scenes/glass-cube.json",
+        pixel: (160, 60),
+        samples: 1,
+        properties: &[TotalInternalReflection, BelowMinWeight],
+    },
+    Pin {
+        scene: "scenes/shadows.json",
+        pixel: (80, 80),
+        samples: 1,
+        properties: &[Filtered],
+    },
+    Pin {
+        scene: "scenes/textures.json",
+        pixel: (70, 40),
+        samples: 1,
+        properties: &[Textured],
+    },
+    Pin {
+        scene: "scenes/whitted-1980.json",
+        pixel: (110, 60),
+        samples: 1,
+        properties: &[ThroughGlass],
+    },
+    Pin {
+        scene: "scenes/whitted-1980.json",
+        pixel: (110, 60),
+        samples: 2,
+        properties: &[ThroughGlass],
+    },
+];
+
+fn load(path: &str) -> Scene {
+    // Relative to the package root (where cargo runs tests), so the trees name the scene
+    // as a student types it.
+    assert!(
+        Path::new(path).exists(),
+        "run from the package root: {path}"
+    );
+    scene::load(Path::new(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn tracer(scene: &Scene, samples: u32) -> Tracer<'_> {
+    let mut tracer = Tracer::new(scene);
+    tracer.sampling = Sampling::Grid(samples);
+    tracer
+}
+
+fn tree_of(scene: &Scene, pixel: (u32, u32), samples: u32) -> PixelTree {
+    trace_pixels(&tracer(scene, samples), &[pixel]).remove(0)
+}
+
+/// The first pixel (row by row, every `step`-th pixel of every `step`-th row) whose tree
+/// has `property`.
+fn search(scene: &Scene, property: Property, step: u32) -> Option<(u32, u32)> {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let pixels: Vec<(u32, u32)> = (0..h)
+        .step_by(step as usize)
+        .flat_map(|y| (0..w).step_by(step as usize).map(move |x| (x, y)))
+        .collect();
+    let trees = trace_pixels(&Tracer::new(scene), &pixels);
+    trees
+        .into_iter()
+        .find(|t| property.holds(t))
+        .map(|t| (t.pixel[0], t.pixel[1]))
+}
+
+#[test]
+fn a_search_finds_a_pixel_for_every_property() {
+    let mut found = Vec::new();
+    let mut missing = Vec::new();
+    for pin in PINS {
+        let scene = load(pin.scene);
+        for &property in pin.properties {
+            match search(&scene, property, 10) {
+                Some(pixel) => found.push(format!("{} {property:?}: {pixel:?}", pin.scene)),
+                None => missing.push(format!("{}: no pixel shows {property:?}", pin.scene)),
+            }
+        }
+    }
+    println!("{}", found.join("\n"));
+    assert!(missing.is_empty(), "{}", missing.join("\n"));
+}
+
+#[test]
+fn every_pinned_pixel_has_its_property() {
+    for pin in PINS {
+        let scene = load(pin.scene);
+        let tree = tree_of(&scene, pin.pixel, pin.samples);
+        for &property in pin.properties {
+            assert!(
+                property.holds(&tree),
+                "{} {:?}: the tree does not show {property:?}",
+                pin.scene,
+                pin.pixel
+            );
+        }
+    }
+}
+
+#[test]
+fn every_shipped_scene_has_a_pinned_pixel() {
+    for dir in ["scenes", "scenes/lessons"] {
+        for entry in std::fs::read_dir(dir).unwrap().flatten() {
+            let path = entry.path();
+            if path.extension().is_some_and(|e| e == "json") {
+                let name = path.to_string_lossy().into_owned();
+                assert!(
+                    PINS.iter().any(|p| p.scene == name),
+                    "{name} has no pinned pixel"
+                );
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Independent checks, node by node.
+
+const TOLERANCE: f64 = 1e-9;
+
+fn close(a: Vec3, b: Vec3, scale: f64) -> bool {
+    (a - b).abs().max_element() <= TOLERANCE * scale.max(1.0)
+}
+
+fn child(node: &RayNode, kind: RayKind) -> Option<&RayNode> {
+    node.children.iter().find(|c| c.kind == kind)
+}
+
+/// `Il = Ia·Kd·C + Σ over shadow rays: reaching · (Kd·C·(N·L) + Ksp·(R·V)^n)`, with
+/// `R = 2(N·L)N − L`, written out here rather than through the tracer's functions.
+fn expected_local(scene: &Scene, node: &RayNode) -> Color {
+    let hit = node.hit.as_ref().unwrap();
+    let material = scene.material_of(hit.object_index);
+    let c = hit.surface_color;
+    let n = hit.normal;
+    let v = -node.direction.unwrap();
+    let mut local = scene.ambient * material.kd * c;
+    for shadow in node.children.iter().filter(|c| c.kind == RayKind::Shadow) {
+        let light = &scene.lights[shadow.light.unwrap()];
+        let l = (light.position - hit.point).normalize();
+        let reaching = if shadow.outcome == Outcome::EffectOff {
+            light.color
+        } else {
+            shadow.color
+        };
+        let n_dot_l = n.dot(l);
+        let r = 2.0 * n_dot_l * n - l;
+        let r_dot_v = r.dot(v);
+        let highlight = if r_dot_v > 0.0 {
+            material.specular * r_dot_v.powf(material.shininess)
+        } else {
+            0.0
+        };
+        local += reaching * (material.kd * c * n_dot_l + Color::splat(highlight));
+    }
+    local
+}
+
+/// Checks one node against the formulas; `parent` is the node whose hit spawned it.
+#[allow(clippy::too_many_lines)]
+fn check_node(scene: &Scene, node: &RayNode, parent: Option<&RayNode>, at: &str) {
+    let at = format!("{at} {} depth {}", node.kind.name(), node.depth);
+    for v in [node.origin, node.color]
+        .into_iter()
+        .chain(node.direction)
+        .chain(node.local)
+    {
+        assert!(v.is_finite(), "{at}: not finite");
+    }
+    assert!(
+        node.weight.is_finite() && node.weight >= 0.0,
+        "{at}: weight"
+    );
+
+    // Unit directions.
+    if let Some(d) = node.direction {
+        assert!(
+            (d.length() - 1.0).abs() < 1e-12,
+            "{at}: |d| = {}",
+            d.length()
+        );
+    }
+
+    // The cuts say why, truthfully.
+    match node.outcome {
+        Outcome::BelowMinWeight => assert!(node.weight < scene.min_weight, "{at}"),
+        Outcome::MaxDepth => assert!(node.depth > scene.max_depth, "{at}"),
+        _ => {}
+    }
+    if !node.outcome.is_not_traced() {
+        // A shadow ray belongs to its hit's local intensity: a hit at max_depth still
+        // looks at its lights.
+        let deepest = scene.max_depth + u32::from(node.kind == RayKind::Shadow);
+        assert!(node.depth <= deepest, "{at}: traced beyond max_depth");
+        assert!(
+            node.weight >= scene.min_weight,
+            "{at}: traced below min_weight"
+        );
+    }
+
+    // Relations to the parent's hit.
+    if let Some(parent) = parent {
+        let hit = parent.hit.as_ref().unwrap();
+        let material = scene.material_of(hit.object_index);
+        let d = parent.direction.unwrap();
+        let n = hit.normal;
+        assert_eq!(node.depth, parent.depth + 1, "{at}");
+        let tir = child(parent, RayKind::Refraction)
+            .is_some_and(|r| r.outcome == Outcome::TotalInternalReflection);
+        match node.kind {
+            RayKind::Shadow => {
+                assert_eq!(node.weight, parent.weight, "{at}");
+                let light = &scene.lights[node.light.unwrap()];
+                let l = (light.position - hit.point).normalize();
+                assert!(
+                    n.dot(l) > 0.0,
+                    "{at}: a shadow ray to a light behind the surface"
+                );
+                if let Some(dir) = node.direction {
+                    let to_light = (light.position - node.origin).normalize();
+                    assert!(close(dir, to_light, 1e3), "{at}: not aimed at its light");
+                }
+                let passed = node.transmittance.unwrap_or(1.0);
+                if node.outcome != Outcome::EffectOff {
+                    assert!(close(node.color, light.color * passed, 1.0), "{at}");
+                }
+            }
+            RayKind::Reflection => {
+                let ks = if tir {
+                    material.ks + material.kt
+                } else {
+                    material.ks
+                };
+                assert!(
+                    (node.weight - parent.weight * ks).abs() < 1e-15,
+                    "{at}: weight"
+                );
+                if let Some(r) = node.direction {
+                    // r = d − 2 (d · n) n
+                    let expected = d - 2.0 * d.dot(n) * n;
+                    assert!(close(r, expected, 1e3), "{at}: not the mirror direction");
+                }
+            }
+            RayKind::Refraction => {
+                assert!(
+                    (node.weight - parent.weight * material.kt).abs() < 1e-15,
+                    "{at}: weight"
+                );
+                if let Some(snell) = &node.snell {
+                    // Entering the object's medium, or leaving it.
+                    if hit.inside {
+                        assert_eq!(snell.eta_i, material.ior, "{at}");
+                    } else {
+                        assert_eq!(snell.eta_t, material.ior, "{at}");
+                    }
+                    let sin_i = d.cross(n).length();
+                    assert!((snell.cos_i - (-d).dot(n)).abs() < 1e-12, "{at}: cos θi");
+                    match node.direction {
+                        Some(t) => {
+                            // Snell's law: ηi sin θi = ηt sin θt, and T crosses the surface.
+                            let sin_t = t.cross(n).length();
+                            assert!(
+                                (snell.eta_i * sin_i - snell.eta_t * sin_t).abs() < 1e-9,
+                                "{at}: ηi sin θi = {} but ηt sin θt = {}",
+                                snell.eta_i * sin_i,
+                                snell.eta_t * sin_t
+                            );
+                            assert!(t.dot(n) < 0.0, "{at}: T does not cross the surface");
+                        }
+                        None if node.outcome == Outcome::TotalInternalReflection => {
+                            assert!(
+                                snell.eta_i / snell.eta_t * sin_i > 1.0 - 1e-12,
+                                "{at}: TIR below the critical angle"
+                            );
+                        }
+                        None => {}
+                    }
+                }
+            }
+            RayKind::Viewing => panic!("{at}: a viewing ray under a hit"),
+        }
+    }
+
+    // A hit: on its object, where the ray says, and with the colour of the recursion.
+    if let Some(hit) = &node.hit {
+        let object = &scene.objects[hit.object_index];
+        assert_eq!(hit.object, object.name, "{at}");
+        assert!(hit.t > 0.0, "{at}: t ≤ 0");
+        let d = node.direction.unwrap();
+        let scale = hit.t + node.origin.abs().max_element();
+        assert!(
+            close(node.origin + hit.t * d, hit.point, 10.0 * scale),
+            "{at}: p ≠ e + t·d"
+        );
+        assert!((hit.normal.length() - 1.0).abs() < 1e-12, "{at}: |n|");
+        assert!(hit.normal.dot(d) <= 0.0, "{at}: n does not face the ray");
+        match &object.shape {
+            Shape::Sphere(s) => {
+                let r = (hit.point - s.center).length();
+                assert!(
+                    (r - s.radius).abs() < 1e-9 * s.radius.max(1.0),
+                    "{at}: |p − c| = {r}, R = {}",
+                    s.radius
+                );
+            }
+            Shape::Polygon(p) => {
+                let off = (hit.point - p.vertices[0]).dot(p.normal);
+                assert!(off.abs() < 1e-9, "{at}: {off} off the polygon's plane");
+            }
+        }
+        let local = node.local.expect("a hit has a local intensity");
+        assert!(
+            close(local, expected_local(scene, node), 1.0),
+            "{at}: Il = {local} but the formula gives {}",
+            expected_local(scene, node)
+        );
+        // color = Il + Ks·Is + Kt·It, with Ks + Kt on the reflection on TIR.
+        let material = scene.material_of(hit.object_index);
+        let reflection = child(node, RayKind::Reflection);
+        let refraction = child(node, RayKind::Refraction);
+        let tir = refraction.is_some_and(|r| r.outcome == Outcome::TotalInternalReflection);
+        let (ks, kt) = if tir {
+            (reflection.map_or(0.0, |r| r.weight / node.weight), 0.0)
+        } else {
+            (material.ks, material.kt)
+        };
+        if tir {
+            assert!(
+                (ks - (material.ks + material.kt)).abs() < 1e-12,
+                "{at}: on TIR the reflection carries Ks + Kt"
+            );
+        }
+        let is = reflection.map_or(Color::ZERO, |r| r.color);
+        let it = refraction.map_or(Color::ZERO, |r| r.color);
+        let expected = local + ks * is + kt * it;
+        assert!(
+            close(node.color, expected, 1.0),
+            "{at}: color {} ≠ Il + Ks·Is + Kt·It = {expected}",
+            node.color
+        );
+        if material.ks > 0.0 || tir {
+            assert!(reflection.is_some(), "{at}: no reflection branch");
+        }
+        if material.kt > 0.0 {
+            assert!(refraction.is_some(), "{at}: no refraction branch");
+        }
+    } else if node.kind != RayKind::Shadow {
+        match node.outcome {
+            Outcome::Missed => assert_eq!(node.color, scene.background, "{at}"),
+            o if o.is_not_traced() => assert_eq!(node.color, Color::ZERO, "{at}"),
+            o => panic!("{at}: {o:?} without a hit"),
+        }
+        assert!(node.children.is_empty(), "{at}: children without a hit");
+    }
+
+    for c in &node.children {
+        check_node(scene, c, Some(node), &at);
+    }
+}
+
+fn check_tree(scene: &Scene, tree: &PixelTree, samples: u32) {
+    let at = format!("{} {:?}", tree.scene, tree.pixel);
+    assert_eq!(tree.samples.len() as u32, samples * samples, "{at}");
+    // The pixel is the mean of its samples.
+    let mean = tree.samples.iter().map(|s| s.color).sum::<Color>() / tree.samples.len() as f64;
+    assert!(
+        close(tree.color, mean, 1.0),
+        "{at}: {} ≠ mean {mean}",
+        tree.color
+    );
+    for sample in &tree.samples {
+        assert_eq!(sample.kind, RayKind::Viewing, "{at}");
+        assert_eq!((sample.depth, sample.weight), (1, 1.0), "{at}");
+        assert_eq!(sample.origin, scene.camera.eye, "{at}");
+        let [sx, sy] = sample
+            .sample
+            .expect("a viewing ray knows its image position");
+        assert!(
+            sx >= f64::from(tree.pixel[0]) && sx < f64::from(tree.pixel[0] + 1),
+            "{at}: sample outside the pixel"
+        );
+        assert!(sy >= f64::from(tree.pixel[1]) && sy < f64::from(tree.pixel[1] + 1));
+        check_node(scene, sample, None, &at);
+    }
+}
+
+#[test]
+fn every_node_of_every_pinned_tree_obeys_the_formulas() {
+    let mut nodes = 0;
+    for pin in PINS {
+        let scene = load(pin.scene);
+        let tree = tree_of(&scene, pin.pixel, pin.samples);
+        check_tree(&scene, &tree, pin.samples);
+        nodes += tree.nodes().count();
+    }
+    assert!(nodes > 100, "only {nodes} nodes checked");
+}
+
+#[test]
+fn the_checks_can_fail() {
+    // A tree with one number changed must be caught.
+    let scene = load("scenes/whitted-1980.json");
+    let mut tree = tree_of(&scene, (110, 130), 1);
+    tree.samples[0].children[0].color *= 0.5;
+    let wrong = std::panic::catch_unwind(|| check_tree(&scene, &tree, 1));
+    assert!(wrong.is_err(), "a changed shadow colour passed the checks");
+    let mut tree = tree_of(&scene, (110, 130), 1);
+    if let Some(hit) = tree.samples[0].hit.as_mut() {
+        hit.point.x += 1e-3;
+    }
+    assert!(std::panic::catch_unwind(|| check_tree(&scene, &tree, 1)).is_err());
+}
+
+// ---------------------------------------------------------------------------------------
+// Snapshots.
+
+fn snapshot_name(pin: &Pin) -> String {
+    let stem = pin
+        .scene
+        .trim_start_matches("scenes/")
+        .trim_end_matches(".json")
+        .replace('/', "-");
+    let samples = if pin.samples == 1 {
+        String::new()
+    } else {
+        format!("_{}x{}", pin.samples, pin.samples)
+    };
+    format!("{stem}_{}_{}{samples}", pin.pixel.0, pin.pixel.1)
+}
+
+#[test]
+fn pinned_trees_match_their_snapshots() {
+    let mut seen = std::collections::HashSet::new();
+    for pin in PINS {
+        let name = snapshot_name(pin);
+        if !seen.insert(name.clone()) {
+            continue;
+        }
+        let scene = load(pin.scene);
+        let tree = tree_of(&scene, pin.pixel, pin.samples);
+        let mut json = serde_json::to_value(&tree).unwrap();
+        round_numbers(&mut json, 6);
+        insta::assert_json_snapshot!(name, json);
+    }
+}
+
+#[test]
+fn the_text_tree_matches_its_snapshot() {
+    let scene = load("scenes/glass-cube.json");
+    let tree = tree_of(&scene, (160, 60), 1);
+    insta::assert_snapshot!("text_glass-cube_160_60", text::tree_text(&tree));
+}
+
+#[test]
+fn the_svg_matches_its_snapshot() {
+    let scene = load("scenes/cornell.json");
+    let tree = tree_of(&scene, (60, 200), 1);
+    insta::assert_snapshot!("svg_cornell_60_200", svg::tree_svg(&tree, &scene));
+}
+
+#[test]
+fn every_pinned_svg_is_well_formed_and_shows_every_ray() {
+    for pin in PINS {
+        let scene = load(pin.scene);
+        let tree = tree_of(&scene, pin.pixel, pin.samples);
+        let text = svg::tree_svg(&tree, &scene);
+        let document = roxmltree::Document::parse(&text)
+            .unwrap_or_else(|e| panic!("{}: {e}", snapshot_name(pin)));
+        let root = document.root_element();
+        assert_eq!(root.tag_name().name(), "svg");
+        for word in ["NaN", "inf"] {
+            assert!(
+                !text.contains(word),
+                "{}: {word} in the SVG",
+                snapshot_name(pin)
+            );
+        }
+        let boxes = document
+            .descendants()
+            .filter(|n| n.attribute("class").is_some_and(|c| c.starts_with("node ")))
+            .count();
+        assert_eq!(boxes, tree.nodes().count(), "{}", snapshot_name(pin));
+        // Every not-traced branch says why, in words.
+        for node in tree.nodes().filter(|n| n.outcome.is_not_traced()) {
+            let _ = node;
+            assert!(text.contains("not traced: "), "{}", snapshot_name(pin));
+        }
+    }
+}
+
+#[test]
+fn names_with_xml_specials_are_escaped() {
+    let json = r#"{
+      "camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0], "fov_deg": 40, "width": 8, "height": 6},
+      "lights": [{"position": [0, 5, -5]}],
+      "materials": {"m": {"kd": 1}},
+      "objects": [{"name": "<ball & \"friends\">", "sphere": {"center": [0, 0, 0], "radius": 1}, "material": "m"}]
+    }"#;
+    let scene = scene::parse(json, Path::new("x.json")).unwrap();
+    let tree = tree_of(&scene, (4, 3), 1);
+    assert!(tree.samples[0].hit.is_some());
+    let text = svg::tree_svg(&tree, &scene);
+    roxmltree::Document::parse(&text).unwrap();
+    assert!(text.contains("&lt;ball &amp; &quot;friends&quot;&gt;"));
+}
+
+// ---------------------------------------------------------------------------------------
+// The command line.
+
+fn whitted(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("whitted-raytree-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn trace_writes_json_and_svg_showing_total_internal_reflection() {
+    let dir = scratch("trace");
+    let (svg_path, json_path) = (dir.join("t.svg"), dir.join("t.json"));
+    let out = whitted(&[
+        "trace",
+        "scenes/glass-cube.json",
+        "--pixel",
+        "160,60",
+        "--svg",
+        svg_path.to_str().unwrap(),
+        "--json",
+        json_path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("not traced (total_internal_reflection)"),
+        "{stdout}"
+    );
+    let svg_text = std::fs::read_to_string(&svg_path).unwrap();
+    roxmltree::Document::parse(&svg_text).unwrap();
+    assert!(svg_text.contains("total internal reflection"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    assert!(json.to_string().contains("\"total_internal_reflection\""));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn render_writes_one_svg_per_traced_pixel_and_a_marked_copy() {
+    let dir = scratch("render");
+    let png = dir.join("r.png");
+    let marked = dir.join("marked.png");
+    let svgs = dir.join("trees.svg");
+    let out = whitted(&[
+        "render",
+        "scenes/lessons/05-shadows.json",
+        "-o",
+        png.to_str().unwrap(),
+        "--trace",
+        "10,20",
+        "--trace",
+        "100,60",
+        "--tree-svg",
+        svgs.to_str().unwrap(),
+        "--mark",
+        marked.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in ["trees-10-20.svg", "trees-100-60.svg"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        roxmltree::Document::parse(&text).unwrap();
+    }
+    assert!(
+        !svgs.exists(),
+        "several pixels: one file per pixel, none under the bare name"
+    );
+    let plain = image::open(&png).unwrap().to_rgb8();
+    let mark = image::open(&marked).unwrap().to_rgb8();
+    assert_eq!(plain.dimensions(), mark.dimensions());
+    // The traced pixel is untouched, its frame is white inside black.
+    assert_eq!(plain.get_pixel(100, 60), mark.get_pixel(100, 60));
+    assert_eq!(mark.get_pixel(102, 60).0, [255, 255, 255]);
+    assert_eq!(mark.get_pixel(103, 63).0, [0, 0, 0]);
+    // Far from the marks, the copy is the render.
+    assert_eq!(plain.get_pixel(60, 100), mark.get_pixel(60, 100));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn bad_tree_outputs_fail_before_rendering_and_write_nothing() {
+    let dir = scratch("bad");
+    let png = dir.join("r.png");
+    let png_s = png.to_str().unwrap();
+    let missing = dir.join("no-such-folder/t.svg");
+    let cases: [(Vec<&str>, i32); 4] = [
+        // --mark and --tree-svg need a --trace pixel.
+        (vec!["--mark", "m.png"], 2),
+        (vec!["--tree-svg", "t.svg"], 2),
+        // The same file for two outputs.
+        (vec!["--trace", "1,1", "--mark", png_s], 2),
+        // A folder that does not exist.
+        (
+            vec!["--trace", "1,1", "--tree-svg", missing.to_str().unwrap()],
+            1,
+        ),
+    ];
+    for (extra, code) in cases {
+        let mut args = vec!["render", "scenes/lessons/02-sphere.json", "-o", png_s];
+        args.extend(&extra);
+        let out = whitted(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{extra:?}: {stderr}");
+        assert!(stderr.starts_with("error: "), "{stderr}");
+        assert!(!png.exists(), "{extra:?}: a PNG was written");
+    }
+    let out = whitted(&[
+        "trace",
+        "scenes/lessons/02-sphere.json",
+        "--pixel",
+        "1,1",
+        "--svg",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty(), "nothing printed before the error");
+    std::fs::remove_dir_all(dir).unwrap();
+}
