@@ -14,25 +14,35 @@
 //! as the mean of its samples. Finally the JSON trees (rounded to 6 significant digits),
 //! one text tree and one SVG are snapshots.
 //!
-//! Numbers checked by hand in the snapshots (the lecture's formulas, a calculator):
+//! Numbers checked by hand in the snapshots (the lecture's formulas and a calculator):
 //!
-//! - `lessons/02-sphere.json` 0,0 misses: its colour is the scene's background.
-//! - `glass-cube.json` 160,60: the viewing ray enters "cube top" with `cos θi = 0.6886`,
-//!   so `sin θi = √(1 − 0.6886²) = 0.7251` and, with `ηi = 1`, `ηt = 1.5`,
-//!   `sin θt = 0.7251 / 1.5 = 0.4834`. Inside, it meets "cube +z", whose normal is
-//!   horizontal: `cos θi' = sin`-complement... at that face `ηr = 1.5`, `cos θi = 0.3998`
-//!   (from the snapshot's `snell.cos_i`), radicand `1 − 2.25·(1 − 0.1598) = −0.890 < 0`:
-//!   total internal reflection, and the reflection ray carries `Ks + Kt = 0.08 + 0.9 =
-//!   0.98`, weight `0.9 · 0.98 = 0.882`, as the snapshot shows.
-//! - `whitted-1980.json` 110,130: the refraction into "glass ball" has weight
-//!   `Kt = 0.88`; inside, the ray leaves with weight `0.88 · 0.88 = 0.7744`, and the
-//!   internal reflection has `0.88 · 0.1 = 0.088`.
-//! - `lessons/08-recursion.json`: weights below `min_weight = 0.05` are cut (`0.6³ =
-//!   0.216`, `0.6⁴ = 0.1296` go on; a `0.1` glass reflection of a `0.36` path, `0.036`, is
-//!   cut), and depth 5 is beyond `max_depth = 4`.
-//! - `cornell.json` 60,200: light 0's shadow ray is blocked by "mirror ball"; light 1's is
-//!   lit and brings `(0.25, 0.25, 0.25)`, its colour.
-//! - `shadows.json`: a shadow ray through "tinted film" is filtered by its `Kt = 0.6`.
+//! - `lessons/02-sphere.json` 0,0 misses. Its viewing ray: `h = tan 20° = 0.36397`,
+//!   `u = (2·0.5/160 − 1)·h·(4/3) = −0.48227`, `v = (1 − 2·0.5/120)·h = 0.36094`, right
+//!   `= forward × up = (−1, 0, 0)`, so `d = normalize(0.48227, 0.36094, 1) = (0.413102,
+//!   0.309177, 0.856596)`; its colour is the background `(0.1, 0.1, 0.2)`.
+//! - `cornell.json` 120,150 hits "back wall" (z = 1.5) at `t = 6.9 / 0.994406 = 6.93881`.
+//!   Light 1 is blocked by "mirror ball"; light 0 is lit with `L = (0.003797, 0.75917,
+//!   −0.65088)`, `N·L = 0.65088`, so `Il(red) = 0.12·0.8·0.85 + 0.9·0.8·0.85·0.65088 =
+//!   0.0816 + 0.39834 = 0.47994`.
+//! - `glass-cube.json` 160,60 enters "cube top" with `cos θi = 0.688611`: the radicand is
+//!   `1 − (1/1.5)²·(1 − 0.688611²) = 0.766304`, so `T_y = −√0.766304 = −0.875388` and the
+//!   horizontal components are `d`'s divided by 1.5 (`0.720547/1.5 = 0.480365`). Inside,
+//!   at "cube +z" (normal `(−0.5, 0, −0.866025)` facing the ray) `cos θi = 0.388873` and
+//!   the radicand `1 − 2.25·(1 − 0.388873²) = −0.90975 < 0`: total internal reflection;
+//!   the reflection carries `Ks + Kt = 0.98`, weight `0.9·0.98 = 0.882`.
+//! - `whitted-1980.json` 110,60 enters "glass ball" (R = 0.9) nearly grazing,
+//!   `cos θi = 0.158433`: `sin θt = √(1 − 0.158433²)/1.5 = 0.65825`, `cos θt = 0.752802`;
+//!   every chord inside is `2R cos θt = 1.35504`, the `t` of each inner hit. Weights:
+//!   `Kt = 0.88`, `0.88·0.1 = 0.088`, `0.88·0.88 = 0.7744`.
+//! - `lessons/07-refraction.json` 70,30: chord `2·1·0.787836 = 1.57567` (R = 1).
+//! - `shadows.json` 80,80 passes through "film ball" (η = 1, so undeviated; chord
+//!   `2·0.8·0.305491 = 0.488786`); light 0's shadow ray from inside is filtered by
+//!   `Kt = 0.6`: `0.6·(0.7, 0.25, 0.25) = (0.42, 0.15, 0.15)`.
+//! - The SVG of `cornell.json` 60,200: the pixel's swatch is `rgb(40,40,37)`, that is
+//!   `round(255·0.156) = 40` and `round(255·0.1468) = 37`.
+//! - `lessons/08-recursion.json` (`min_weight = 0.05`, `max_depth = 4`): at 70,80 the
+//!   reflection of weight `0.85·0.1·0.1 = 0.0085` is cut; at 50,70 the rays of depth 5 end
+//!   with `max_depth`.
 
 use std::path::Path;
 
@@ -672,11 +682,14 @@ fn every_pinned_svg_is_well_formed_and_shows_every_ray() {
             .filter(|n| n.attribute("class").is_some_and(|c| c.starts_with("node ")))
             .count();
         assert_eq!(boxes, tree.nodes().count(), "{}", snapshot_name(pin));
-        // Every not-traced branch says why, in words.
-        for node in tree.nodes().filter(|n| n.outcome.is_not_traced()) {
-            let _ = node;
-            assert!(text.contains("not traced: "), "{}", snapshot_name(pin));
-        }
+        // Every branch that was not traced says why, in words.
+        let cut = tree.nodes().filter(|n| n.outcome.is_not_traced()).count();
+        assert_eq!(
+            text.matches("not traced: ").count(),
+            cut,
+            "{}",
+            snapshot_name(pin)
+        );
     }
 }
 

@@ -8,9 +8,23 @@ pub const INNER: u32 = 2;
 pub const OUTER: u32 = 3;
 
 /// Draws the frames around `pixels` into 8-bit RGB bytes of a `width × height` image.
-/// Frames are clipped at the image's edges.
+/// Frames are clipped at the image's edges, and never cover a marked pixel (of two close
+/// pixels, each stays as rendered).
 pub fn mark_pixels(rgb: &mut [u8], width: u32, height: u32, pixels: &[(u32, u32)]) {
-    for &(px, py) in pixels {
+    let index = |x: u32, y: u32| ((y as usize) * (width as usize) + x as usize) * 3;
+    let inside: Vec<(u32, u32)> = pixels
+        .iter()
+        .copied()
+        .filter(|&(x, y)| x < width && y < height)
+        .collect();
+    let kept: Vec<[u8; 3]> = inside
+        .iter()
+        .map(|&(x, y)| {
+            let at = index(x, y);
+            [rgb[at], rgb[at + 1], rgb[at + 2]]
+        })
+        .collect();
+    for &(px, py) in &inside {
         let reach = i64::from(OUTER);
         for dy in -reach..=reach {
             for dx in -reach..=reach {
@@ -28,6 +42,10 @@ pub fn mark_pixels(rgb: &mut [u8], width: u32, height: u32, pixels: &[(u32, u32)
                 rgb[at..at + 3].fill(value);
             }
         }
+    }
+    for (&(x, y), original) in inside.iter().zip(kept) {
+        let at = index(x, y);
+        rgb[at..at + 3].copy_from_slice(&original);
     }
 }
 
@@ -55,7 +73,10 @@ mod tests {
         let (w, h) = (4, 3);
         let mut rgb = vec![7u8; (w * h * 3) as usize];
         mark_pixels(&mut rgb, w, h, &[(0, 0), (3, 2)]);
-        assert_eq!(rgb[0], 7);
+        assert_eq!(
+            rgb[0], 7,
+            "a marked pixel is not covered by the other's frame"
+        );
         assert_eq!(
             rgb[(2 * 3) as usize],
             255,

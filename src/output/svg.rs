@@ -773,7 +773,7 @@ fn slice_view(
                 }
             }
             Shape::Polygon(polygon) => {
-                if let Some((a, b)) = polygon_section(&plane, &polygon.vertices) {
+                if let Some((a, b)) = polygon_section(plane, &polygon.vertices) {
                     let (ax, ay) = to_screen(plane.project(a));
                     let (bx, by) = to_screen(plane.project(b));
                     let _ = writeln!(
