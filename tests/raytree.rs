@@ -34,6 +34,14 @@
 //!   `cos θi = 0.158433`: `sin θt = √(1 − 0.158433²)/1.5 = 0.65825`, `cos θt = 0.752802`;
 //!   every chord inside is `2R cos θt = 1.35504`, the `t` of each inner hit. Weights:
 //!   `Kt = 0.88`, `0.88·0.1 = 0.088`, `0.88·0.88 = 0.7744`.
+//! - `whitted-1980.json` 110,60 with 2×2 samples: the viewing rays pass through
+//!   `110.25, 110.75` × `60.25, 60.75`, and the pixel is the mean of their reds
+//!   `(0.716617 + 0.716124 + 0.712531 + 0.712318)/4 = 0.714398`. A floor hit at
+//!   `x = 0.664491, z = −0.285127` has planar `uv = (x + 8, 14 − z) = (8.66449,
+//!   14.2851)`: `8 + 14` is even, the even colour `(1, 0.1, 0.1)`.
+//! - `lessons/09-textures.json` 80,20 hits "uv ball" (centre `(0, 1, 0)`, R = 1) with
+//!   `n = (−0.01399, 0.96264, −0.27044)`: `u = atan2(nz, nx)/2π = 4.6607/2π = 0.741773`,
+//!   `v = acos(0.96264)/π = 0.08729`.
 //! - `lessons/07-refraction.json` 70,30: chord `2·1·0.787836 = 1.57567` (R = 1).
 //! - `shadows.json` 80,80 passes through "film ball" (η = 1, so undeviated; chord
 //!   `2·0.8·0.305491 = 0.488786`); light 0's shadow ray from inside is filtered by
