@@ -47,7 +47,12 @@
 //!   `2·0.8·0.305491 = 0.488786`); light 0's shadow ray from inside is filtered by
 //!   `Kt = 0.6`: `0.6·(0.7, 0.25, 0.25) = (0.42, 0.15, 0.15)`.
 //! - The SVG of `cornell.json` 60,200: the pixel's swatch is `rgb(40,40,37)`, that is
-//!   `round(255·0.156) = 40` and `round(255·0.1468) = 37`.
+//!   `round(255·0.156) = 40` and `round(255·0.1468) = 37`. The slice plane (through the
+//!   eye, spanned by `d` and the camera's up) passes 0.37151 from the mirror ball's centre,
+//!   so its circle has radius `√(0.65² − 0.37151²) = 0.53337`; the glass ball is 1.4189
+//!   off the plane (more than its radius 0.55), so it is drawn as a dashed outline of
+//!   radius 0.55. The two radii in the file, 46.94 and 48.40 pixels, are in the ratio
+//!   `0.9698 = 0.53337 / 0.55`.
 //! - `lessons/08-recursion.json` (`min_weight = 0.05`, `max_depth = 4`): at 70,80 the
 //!   reflection of weight `0.85·0.1·0.1 = 0.0085` is cut; at 50,70 the rays of depth 5 end
 //!   with `max_depth`.

@@ -23,13 +23,13 @@ use crate::scene::Scene;
 use super::text::node_line;
 
 /// Width of a node box in the tree view.
-const NODE_W: f64 = 236.0;
+const NODE_W: f64 = 252.0;
 /// Height of a node box.
-const NODE_H: f64 = 50.0;
+const NODE_H: f64 = 64.0;
 /// Horizontal distance between tree levels.
-const COLUMN: f64 = 270.0;
+const COLUMN: f64 = 284.0;
 /// Vertical distance between leaves.
-const ROW: f64 = 58.0;
+const ROW: f64 = 72.0;
 /// Side of the square scene-slice view.
 const SLICE: f64 = 620.0;
 /// Outer margin.
@@ -168,6 +168,8 @@ struct Placed<'a> {
     row: f64,
     /// Index (in the placed list) of its parent, `None` under the pixel node.
     parent: Option<usize>,
+    /// Numbers of its children, in order.
+    children: Vec<usize>,
 }
 
 /// Lays the tree out: leaves on consecutive rows, a parent centred on its children.
@@ -185,29 +187,45 @@ fn place<'a>(
         column,
         row: 0.0,
         parent,
+        children: Vec::new(),
     });
     let row = if node.children.is_empty() {
         let row = *next_row;
         *next_row += 1.0;
         row
     } else {
-        let rows: Vec<f64> = node
-            .children
-            .iter()
-            .map(|child| place(child, column + 1, Some(index), next_row, placed))
-            .collect();
+        let mut rows = Vec::with_capacity(node.children.len());
+        for child in &node.children {
+            let child_id = placed.len() + 1;
+            placed[index].children.push(child_id);
+            rows.push(place(child, column + 1, Some(index), next_row, placed));
+        }
         (rows[0] + rows[rows.len() - 1]) / 2.0
     };
     placed[index].row = row;
     row
 }
 
-/// The three lines of a node's label: title, what happened, what it returns. (The weight
-/// is drawn apart, right-aligned; the depth is the column.)
-fn node_label(node: &RayNode, id: usize, scene: &Scene) -> [String; 3] {
+/// A colour in few characters: one number for a grey.
+fn compact(c: Color) -> String {
+    if c.x == c.y && c.y == c.z {
+        short(c.x)
+    } else {
+        triple(c)
+    }
+}
+
+/// The lines of a node's label: title, what happened, (for a hit) the lecture's sum
+/// `Il + Ks·Is + Kt·It` with the children's numbers, and what it returns. (The weight is
+/// drawn apart, right-aligned; the depth is the column.)
+fn node_label(p: &Placed<'_>, scene: &Scene) -> Vec<String> {
+    let (node, id) = (p.node, p.id);
     let mut title = format!("#{id} {}", node.kind.name());
     if let Some(light) = node.light {
         let _ = write!(title, " → light {light}");
+    }
+    if let Some([sx, sy]) = node.sample {
+        let _ = write!(title, " ({}, {})", short(sx), short(sy));
     }
     let what = match (&node.hit, node.outcome) {
         (Some(hit), _) => {
@@ -253,7 +271,23 @@ fn node_label(node: &RayNode, id: usize, scene: &Scene) -> [String; 3] {
             text
         }
     };
-    [title, what, last]
+    let mut lines = vec![title, what];
+    if let Some(local) = node.local {
+        // color = Il + Ks·Is + Kt·It; the factors are the children's weights over this one's
+        // (on total internal reflection the refraction's share rides on the reflection).
+        let mut sum = format!("= Il {}", compact(local));
+        for (child, child_id) in node.children.iter().zip(&p.children) {
+            let counts = matches!(child.kind, RayKind::Reflection | RayKind::Refraction)
+                && child.outcome != Outcome::TotalInternalReflection;
+            if counts && node.weight > 0.0 {
+                let k = child.weight / node.weight;
+                let _ = write!(sum, " + {}·#{child_id}", short(k));
+            }
+        }
+        lines.push(sum);
+    }
+    lines.push(last);
+    lines
 }
 
 /// The SVG of one pixel's tree: the tree view and the scene slice, with a legend.
@@ -489,7 +523,7 @@ fn draw_node(svg: &mut String, p: &Placed<'_>, x: f64, y: f64, scene: &Scene) {
     } else {
         (kind_tint(node.kind), kind_color(node.kind), "")
     };
-    let [title, what, last] = node_label(node, p.id, scene);
+    let lines = node_label(p, scene);
     let _ = writeln!(
         svg,
         r#"<g class="node {kind}"><title>{tip}</title><rect x="{}" y="{}" width="{}" height="{}" rx="6" fill="{fill}" stroke="{stroke}" stroke-width="1.5"{dash}/>"#,
@@ -523,24 +557,26 @@ fn draw_node(svg: &mut String, p: &Placed<'_>, x: f64, y: f64, scene: &Scene) {
     } else {
         "#111"
     };
-    let _ = writeln!(
-        svg,
-        r##"<text x="{}" y="{}" font-weight="bold" fill="{}">{}</text><text x="{}" y="{}" fill="{what_color}">{}</text><text x="{}" y="{}" fill="#374151">{}</text></g>"##,
-        c(x + 7.0),
-        c(y + 16.0),
-        if not_traced {
-            "#6b7280"
-        } else {
-            kind_color(node.kind)
-        },
-        escape(&title),
-        c(x + 7.0),
-        c(y + 31.0),
-        escape(&what),
-        c(x + 7.0),
-        c(y + 45.0),
-        escape(&last)
-    );
+    let title_color = if not_traced {
+        "#6b7280"
+    } else {
+        kind_color(node.kind)
+    };
+    for (i, line) in lines.iter().enumerate() {
+        let (fill, weight) = match i {
+            0 => (title_color, r#" font-weight="bold""#),
+            1 => (what_color, ""),
+            _ => ("#374151", ""),
+        };
+        let _ = write!(
+            svg,
+            r#"<text x="{}" y="{}" fill="{fill}"{weight}>{}</text>"#,
+            c(x + 7.0),
+            c(y + 16.0 + 14.5 * i as f64),
+            escape(line)
+        );
+    }
+    svg.push_str("</g>\n");
 }
 
 /// The plane of the slice: origin (the eye), right axis (the viewing ray), up axis.
