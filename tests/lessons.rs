@@ -15,6 +15,10 @@
 //! next `$` or the end of the block, are its expected output: stdout, then stderr. In an
 //! expected line, `[..]` matches any text (for timings); a line `...` matches any number of
 //! lines. A command that should fail shows `? N` (its exit code) as its last line.
+//!
+//! After a change to the tracer's output, `LESSONS_BLESS=1 cargo test --test lessons`
+//! rewrites every shown output that differs and has no `[..]` or `...` in it (those are
+//! reported, to be edited by hand); read the diff before committing it.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -52,6 +56,8 @@ struct Shown {
     args: Vec<String>,
     expected: Vec<String>,
     exit_code: i32,
+    /// The last line (1-based) of the shown output, `line` itself when there is none.
+    last_line: usize,
 }
 
 /// Splits a command line into words, honouring double and single quotes.
@@ -113,8 +119,10 @@ fn shown_commands(file: &Path) -> Vec<Shown> {
                 args: words[1..].to_vec(),
                 expected: Vec::new(),
                 exit_code: 0,
+                last_line: index + 1,
             });
         } else if let Some(current) = shown.last_mut() {
+            current.last_line = index + 1;
             match trimmed.strip_prefix("? ").and_then(|c| c.parse().ok()) {
                 Some(code) => current.exit_code = code,
                 None => current.expected.push(trimmed.to_string()),
@@ -176,6 +184,44 @@ fn scratch_folder() -> PathBuf {
     dir
 }
 
+/// The output lines a command shows today: stdout, stderr, then `? N` for a failure.
+fn shown_output(shown: &Shown, folder: &Path) -> (Vec<String>, i32) {
+    let output = Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args(&shown.args)
+        .current_dir(folder)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let lines = stdout
+        .lines()
+        .chain(stderr.lines())
+        .map(|l| l.trim_end().to_string())
+        .collect();
+    (lines, output.status.code().unwrap_or(-1))
+}
+
+/// Replaces the shown output of `shown` in its file by what the command prints today.
+/// Refuses (returns false) when the shown output has wildcards, which only a person can keep.
+fn bless(shown: &Shown, folder: &Path) -> bool {
+    if shown
+        .expected
+        .iter()
+        .any(|l| l == "..." || l.contains("[..]"))
+    {
+        return false;
+    }
+    let (mut lines, code) = shown_output(shown, folder);
+    if code != 0 {
+        lines.push(format!("? {code}"));
+    }
+    let text = std::fs::read_to_string(&shown.file).unwrap();
+    let mut file_lines: Vec<String> = text.lines().map(String::from).collect();
+    file_lines.splice(shown.line..shown.last_line, lines);
+    std::fs::write(&shown.file, file_lines.join("\n") + "\n").unwrap();
+    true
+}
+
 fn run(shown: &Shown, folder: &Path) -> Result<(), String> {
     let output = Command::new(env!("CARGO_BIN_EXE_whitted"))
         .args(&shown.args)
@@ -209,11 +255,15 @@ fn every_command_in_the_lessons_prints_what_the_lesson_shows() {
     let folder = scratch_folder();
     let mut failures = Vec::new();
     let mut count = 0;
+    let blessing = std::env::var_os("LESSONS_BLESS").is_some();
     for file in lesson_files() {
-        for shown in shown_commands(&file) {
+        // Bottom-up, so that rewriting one output leaves the line numbers above it valid.
+        for shown in shown_commands(&file).iter().rev() {
             count += 1;
-            if let Err(failure) = run(&shown, &folder) {
-                failures.push(failure);
+            if let Err(failure) = run(shown, &folder) {
+                if !(blessing && bless(shown, &folder)) {
+                    failures.push(failure);
+                }
             }
         }
     }

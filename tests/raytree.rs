@@ -175,6 +175,18 @@ const PINS: &[Pin] = &[
         properties: &[Blocked],
     },
     Pin {
+        scene: "scenes/lessons/05-shadows-moved-light.json",
+        pixel: (100, 70),
+        samples: 1,
+        properties: &[Blocked],
+    },
+    Pin {
+        scene: "scenes/lessons/07-glass-cube.json",
+        pixel: (40, 10),
+        samples: 1,
+        properties: &[TotalInternalReflection],
+    },
+    Pin {
         scene: "scenes/lessons/06-reflection.json",
         pixel: (60, 60),
         samples: 1,
@@ -760,7 +772,7 @@ fn trace_writes_json_and_svg_showing_total_internal_reflection() {
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
-        stdout.contains("not traced (total_internal_reflection)"),
+        stdout.contains("not traced (total_internal_reflection: 1 − ηr²(1 − cos²θi) = -0.9098 < 0)"),
         "{stdout}"
     );
     let svg_text = std::fs::read_to_string(&svg_path).unwrap();

@@ -18,11 +18,22 @@ fn vector(v: Vec3) -> String {
 #[must_use]
 pub fn node_line(node: &RayNode) -> String {
     let mut line = format!(
-        "{} (depth {}, weight {})",
+        "{} (depth {}, weight {}",
         node.kind.name(),
         node.depth,
         trim(node.weight)
     );
+    // Snell's law at the boundary the refraction ray crosses as it starts.
+    if let Some(snell) = &node.snell {
+        let _ = write!(
+            line,
+            ", ηi {} → ηt {}, cos θi {:.4}",
+            trim(snell.eta_i),
+            trim(snell.eta_t),
+            snell.cos_i
+        );
+    }
+    line.push(')');
     if let Some(light) = node.light {
         let _ = write!(line, " to light {light}");
     }
@@ -54,6 +65,14 @@ pub fn node_line(node: &RayNode) -> String {
                 node.transmittance.unwrap_or(0.0)
             );
         }
+        (None, Outcome::TotalInternalReflection) => {
+            let radicand = node.snell.map_or(0.0, |s| s.radicand);
+            let _ = write!(
+                line,
+                ": not traced (total_internal_reflection: 1 − ηr²(1 − cos²θi) = {radicand:.4} < 0)"
+            );
+            return line;
+        }
         (None, outcome) if outcome.is_not_traced() => {
             let _ = write!(line, ": not traced ({})", outcome.name());
             return line;
@@ -61,15 +80,6 @@ pub fn node_line(node: &RayNode) -> String {
         (None, outcome) => {
             let _ = write!(line, ": {}", outcome.name());
         }
-    }
-    if let Some(snell) = &node.snell {
-        let _ = write!(
-            line,
-            " [ηi {} → ηt {}, cos θi {:.4}]",
-            trim(snell.eta_i),
-            trim(snell.eta_t),
-            snell.cos_i
-        );
     }
     if let Some(local) = node.local {
         let _ = write!(line, ", local {}", color(local));
