@@ -43,6 +43,7 @@ pub mod recorder;
 pub mod reflection;
 pub mod refraction;
 pub mod render;
+pub mod robustness;
 pub mod sampling;
 pub mod scene;
 pub mod shading;

@@ -91,6 +91,29 @@ pub fn refract_with(i: Vec3, n: Vec3, eta_r: f64, cos_i: f64, k: f64) -> Option<
     ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).try_normalize()
 }
 
+/// The refracted direction with the test and the square root written as two separate
+/// formulas, as textbook code often has them: the naive variant, kept to show what
+/// computing the radicand once buys.
+///
+/// ```text
+/// TIR  if  ηr sin θi > 1,   sin θi = |n × I|
+/// cos θt = √(1 − ηr² (1 − (n · I)²)),   T = (ηr (n · I) − cos θt) n − ηr I
+/// ```
+/// Within a few rounding errors of the critical angle the two formulas disagree: the test
+/// says "refract" while the radicand is negative, and `cos θt` (and `T`) is NaN. The tracer
+/// never calls it.
+#[must_use]
+pub fn refract_naive(d: Vec3, n: Vec3, eta_r: f64) -> Option<Vec3> {
+    let i = -d;
+    let cos_i = n.dot(i);
+    let sin_i = n.cross(i).length();
+    if eta_r * sin_i > 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - eta_r * eta_r * (1.0 - cos_i * cos_i)).sqrt();
+    Some(((eta_r * cos_i - cos_t) * n - eta_r * i).normalize())
+}
+
 /// The transparent objects a ray is inside, innermost last; each is a material index.
 ///
 /// At a boundary the ray leaves the medium it is in (the innermost one) and enters the

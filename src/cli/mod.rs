@@ -2,6 +2,7 @@
 //! done by the library.
 
 mod render;
+mod robustness;
 mod trace;
 
 use std::path::PathBuf;
@@ -39,6 +40,10 @@ pub enum Command {
     ///
     /// Example: whitted trace scenes/glass-cube.json --pixel 160,120 --json tree.json
     Trace(trace::TraceArgs),
+    /// Run the numerical hard cases with naive and robust kernels and print the failures.
+    ///
+    /// Example: whitted robustness --quick
+    Robustness(robustness::RobustnessArgs),
 }
 
 /// Options that change how a scene is traced, shared by every subcommand.
@@ -189,5 +194,6 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Trace(args) => trace::run(&args),
+        Command::Robustness(args) => robustness::run(&args),
     }
 }
