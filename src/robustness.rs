@@ -1133,14 +1133,14 @@ fn check_f1(kernels: Kernels, effort: Effort) -> Tally {
     tally
 }
 
-/// F2: Snell's invariant `ηi sin θi = ηt sin θt` within `8u·max(ηi, ηt)` on random cases
+/// F2: Snell's invariant `ηi sin θi = ηt sin θt` within `8u·max(ηi, ηt)` on 10⁶ random cases
 /// entering (ηi = 1) and leaving (ηt = 1) media of index 1.0 … 2.5; the refracted ray on
 /// the far side; and refracting it back returns the incident direction within
 /// `32u / cos θi` (the back-refraction's conditioning).
 fn check_f2(_kernels: Kernels, effort: Effort) -> Tally {
     let mut rng = Rng::new(0x82);
     let mut tally = Tally::default();
-    for _ in 0..effort.per_config * 5 {
+    while tally.trials < effort.per_config as u64 * 10 {
         let eta = rng.range(1.0, 2.5);
         let (eta_i, eta_t) = if rng.below(2) == 0 {
             (1.0, eta)

@@ -1,0 +1,235 @@
+//! The hard cases of numerical robustness, one named test per case of the catalogue.
+//!
+//! Each test runs the case's seeded trials through the tracer's own code (see
+//! `whitted::robustness`) and asserts its pass criterion on every trial with the robust
+//! kernels; where the lecture's naive formulas are known to break the case, it asserts
+//! that they do, so that the suite can tell good kernels from bad. Tolerances are in units
+//! of the unit roundoff `u` times the magnitudes involved, and exact answers come from a
+//! double-double evaluation of the same rounded inputs.
+
+use std::path::Path;
+
+use whitted::geometry::Kernels;
+use whitted::math::{Vec3, UNIT_ROUNDOFF};
+use whitted::render::trace_pixels;
+use whitted::robustness::{self, hollow_glass_scene, refraction_chain, Effort, Tally};
+use whitted::{scene, Tracer};
+
+const U: f64 = UNIT_ROUNDOFF;
+
+fn run(id: &str, kernels: Kernels, effort: Effort) -> Tally {
+    let case = robustness::case(id).unwrap_or_else(|| panic!("no case {id}"));
+    (case.check)(kernels, effort)
+}
+
+/// Asserts that the robust kernels pass every one of at least `min_trials` trials.
+fn robust_passes(id: &str, min_trials: u64) {
+    let tally = run(id, Kernels::Robust, Effort::FULL);
+    assert!(
+        tally.trials >= min_trials,
+        "{id}: only {} trials ran",
+        tally.trials
+    );
+    assert_eq!(
+        tally.failures, 0,
+        "{id}: {} of {} trials broke the criterion",
+        tally.failures, tally.trials
+    );
+}
+
+/// Asserts that the naive kernels break the case (on a quick run).
+fn naive_fails(id: &str) {
+    let tally = run(id, Kernels::Naive, Effort::QUICK);
+    assert!(
+        tally.failures > 0,
+        "{id}: the naive kernels passed all {} trials; the case no longer tells them apart",
+        tally.trials
+    );
+}
+
+#[test]
+fn s1_far_small_spheres_hit_and_miss_correctly() {
+    robust_passes("S1", 500_000);
+    naive_fails("S1");
+}
+
+#[test]
+fn s2_near_root_keeps_its_digits_when_the_origin_is_close_to_the_sphere() {
+    robust_passes("S2", 400_000);
+    naive_fails("S2");
+}
+
+#[test]
+fn s3_ground_sphere_of_radius_1e6_is_hit_below_the_horizon_accurately() {
+    robust_passes("S3", 200_000);
+}
+
+#[test]
+fn s4_tangent_band_rays_are_classified_by_their_side() {
+    robust_passes("S4", 400_000);
+    naive_fails("S4");
+}
+
+#[test]
+fn s5_origin_at_the_centre_and_rays_through_it() {
+    robust_passes("S5", 200_000);
+    naive_fails("S5");
+}
+
+#[test]
+fn s6_origin_inside_gives_exactly_one_hit_ahead() {
+    robust_passes("S6", 100_000);
+    naive_fails("S6");
+}
+
+#[test]
+fn s7_sphere_behind_the_ray_is_never_hit() {
+    robust_passes("S7", 100_000);
+}
+
+#[test]
+fn r1_s8_spawned_rays_never_hit_their_sphere_again_at_any_scale_or_translation() {
+    // 10⁵ rays per scale from 10⁻³ to 10⁴, centres up to 10⁵ from the origin.
+    robust_passes("R1", 800_000);
+}
+
+#[test]
+fn r2_inward_rays_never_leak_through_the_surface_they_leave() {
+    robust_passes("R2", 800_000);
+    naive_fails("R2");
+}
+
+#[test]
+fn r3_grazing_outgoing_rays_do_not_hit_their_surface() {
+    robust_passes("R3", 200_000);
+}
+
+#[test]
+fn r4_contact_shadows_under_a_sphere_resting_on_a_polygon() {
+    robust_passes("R4", 300_000);
+    naive_fails("R4");
+}
+
+#[test]
+fn r5_shadow_rays_stop_short_of_a_lamp_on_the_ceiling() {
+    robust_passes("R5", 300_000);
+}
+
+#[test]
+fn r6_spawned_origins_lie_on_the_side_the_ray_leaves_on() {
+    robust_passes("R6", 300_000);
+}
+
+#[test]
+fn r7_zero_and_negative_zero_coordinates_spawn_without_re_hits() {
+    robust_passes("R7", 100_000);
+    assert!((-0.0f64).next_up() > 0.0 && 0.0f64.next_down() < 0.0);
+}
+
+#[test]
+fn t1_t6_rays_through_shared_edges_and_vertices_of_a_mesh_never_miss() {
+    robust_passes("T1", 100_000);
+    naive_fails("T1");
+}
+
+#[test]
+fn t2_tiny_and_huge_polygons_are_hit_through_their_interior() {
+    robust_passes("T2", 200_000);
+    naive_fails("T2");
+}
+
+#[test]
+fn t3_rays_spawned_on_a_polygon_never_hit_it_again() {
+    robust_passes("T3", 200_000);
+}
+
+#[test]
+fn t4_rays_parallel_to_or_lying_in_a_polygons_plane_miss_without_nan() {
+    robust_passes("T4", 100_000);
+}
+
+#[test]
+fn t5_degenerate_polygons_are_rejected_at_load() {
+    robust_passes("T5", 1_000);
+    // And the message names the object and says what is wrong.
+    let json = r#"{"camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0], "fov_deg": 40, "width": 4, "height": 4},
+        "materials": {"m": {"kd": 1}},
+        "objects": [{"name": "sliver", "polygon": {"vertices": [[0, 0, 0], [1, 1, 1], [2, 2, 2]]}, "material": "m"}]}"#;
+    let message = scene::parse(json, Path::new("sliver.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("sliver.json"), "{message}");
+    assert!(message.contains("collinear"), "{message}");
+}
+
+#[test]
+fn f1_total_internal_reflection_across_the_critical_angle_never_gives_nan() {
+    robust_passes("F1", 60_000);
+    naive_fails("F1");
+}
+
+#[test]
+fn f2_snell_invariant_on_a_million_random_cases_both_ways_and_refracting_back() {
+    robust_passes("F2", 1_000_000);
+}
+
+#[test]
+fn f3_a_thousand_chained_reflections_and_refractions_keep_unit_length() {
+    robust_passes("F3", 1_000);
+}
+
+#[test]
+fn f5_concentric_hollow_glass_spheres_pass_a_radial_ray_undeviated() {
+    robust_passes("F5", 1_000);
+}
+
+#[test]
+fn f5_off_axis_ray_obeys_snell_at_all_four_boundaries_of_the_hollow_sphere() {
+    // The camera looks past the centre: the ray meets the shell and the bubble obliquely.
+    let json = hollow_glass_scene(Vec3::new(0.0, 0.0, -10.0), Vec3::new(0.9, 0.3, 0.0));
+    let scene = scene::parse(&json, Path::new("hollow.json")).unwrap();
+    let trees = trace_pixels(&Tracer::new(&scene), &[(0, 0)]);
+    let chain = refraction_chain(&trees[0]);
+    assert_eq!(chain.len(), 5, "viewing ray and four refractions");
+    for pair in chain.windows(2) {
+        let (parent, child) = (pair[0], pair[1]);
+        let hit = parent.hit.as_ref().unwrap();
+        let snell = child.snell.unwrap();
+        let d = parent.direction.unwrap();
+        let t = child.direction.unwrap();
+        let sin_i = hit.normal.cross(d).length();
+        let sin_t = hit.normal.cross(t).length();
+        assert!(
+            (snell.eta_i * sin_i - snell.eta_t * sin_t).abs() <= 8.0 * U * snell.eta_i.max(snell.eta_t),
+            "Snell's law at {}: {} sin θi = {}, {} sin θt = {}",
+            hit.object,
+            snell.eta_i,
+            snell.eta_i * sin_i,
+            snell.eta_t,
+            snell.eta_t * sin_t
+        );
+        assert!(sin_i > 0.05, "the ray is really off-axis");
+    }
+    let etas: Vec<(f64, f64)> = chain[1..]
+        .iter()
+        .map(|n| (n.snell.unwrap().eta_i, n.snell.unwrap().eta_t))
+        .collect();
+    assert_eq!(etas, [(1.0, 1.5), (1.5, 1.0), (1.0, 1.5), (1.5, 1.0)]);
+    assert!(chain[4].hit.is_none(), "the last ray leaves into the air");
+}
+
+#[test]
+fn the_naive_kernels_fail_cases_that_the_robust_ones_pass() {
+    let rows = robustness::run_all(Effort::QUICK);
+    let failing: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.naive.is_some_and(|(t, _)| t.failures > 0))
+        .map(|r| r.case.id)
+        .collect();
+    for id in ["S1", "S2", "S4", "S6", "R2", "R4", "T1", "T2", "F1"] {
+        assert!(failing.contains(&id), "naive kernels pass {id}: {failing:?}");
+    }
+    assert!(rows.iter().all(|r| r.robust.0.failures == 0));
+    let table = robustness::table(&rows);
+    assert!(table.contains("cases failed: naive"), "{table}");
+}
