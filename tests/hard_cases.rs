@@ -233,3 +233,137 @@ fn the_naive_kernels_fail_cases_that_the_robust_ones_pass() {
     let table = robustness::table(&rows);
     assert!(table.contains("cases failed: naive"), "{table}");
 }
+
+// ---------------------------------------------------------------------------------------
+// The hard scenes, in pictures.
+
+fn hard_scene(name: &str) -> whitted::Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/hard")
+        .join(name);
+    scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// The scene rendered at its own size with the given kernels, as the PNG stores it.
+fn render_bytes(scene: &whitted::Scene, kernels: Kernels) -> Vec<u8> {
+    let mut tracer = Tracer::new(scene);
+    tracer.kernels = kernels;
+    let (image, whitted::NoRecorder) =
+        whitted::render::render(&tracer, whitted::render::RenderOptions::default()).unwrap();
+    assert!(
+        image
+            .pixels
+            .iter()
+            .all(|p| p.is_finite() && p.min_element() >= 0.0),
+        "a pixel is NaN, infinite or negative"
+    );
+    whitted::output::png::to_rgb8(&image, false)
+}
+
+/// The share of pixels whose three channels all lie within 1/255 of the other image's.
+fn share_within_one_level(a: &[u8], b: &[u8]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let close = a
+        .chunks(3)
+        .zip(b.chunks(3))
+        .filter(|(p, q)| p.iter().zip(q.iter()).all(|(x, y)| x.abs_diff(*y) <= 1))
+        .count();
+    close as f64 / (a.len() / 3) as f64
+}
+
+const HARD_SCENES: [&str; 7] = [
+    "room.json",
+    "room-scaled.json",
+    "room-translated.json",
+    "tiny-sphere.json",
+    "planet.json",
+    "glass-on-mirror.json",
+    "cube-edge.json",
+];
+
+#[test]
+fn f6_every_hard_scene_renders_finite_pixels_with_both_kernels() {
+    for name in HARD_SCENES {
+        let scene = hard_scene(name);
+        for kernels in [Kernels::Robust, Kernels::Naive] {
+            let bytes = render_bytes(&scene, kernels);
+            assert_eq!(
+                bytes.len() as u32,
+                3 * scene.camera.width * scene.camera.height,
+                "{name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn s8_r1_the_room_scaled_by_1e_minus_3_or_moved_by_1e5_renders_like_the_original() {
+    let original = render_bytes(&hard_scene("room.json"), Kernels::Robust);
+    for name in ["room-scaled.json", "room-translated.json"] {
+        let share = share_within_one_level(
+            &original,
+            &render_bytes(&hard_scene(name), Kernels::Robust),
+        );
+        assert!(
+            share >= 0.995,
+            "{name}: only {:.2} % of pixels within 1/255 of the original",
+            100.0 * share
+        );
+    }
+    // The naive kernels' fixed epsilon (t > 1e-4) is a tenth of the room's unit once the
+    // room is scaled by 1e-3: the small balls lose their shadows.
+    let naive = share_within_one_level(
+        &original,
+        &render_bytes(&hard_scene("room-scaled.json"), Kernels::Naive),
+    );
+    assert!(
+        naive < 0.995,
+        "the naive kernels render the scaled room like the original ({:.2} %)",
+        100.0 * naive
+    );
+}
+
+/// Viewing rays of the three middle columns that hit the cube but slip between the two
+/// faces turned to the eye (they then hit a far face from inside, or nothing).
+fn cracks(kernels: Kernels) -> usize {
+    let scene = hard_scene("cube-edge.json");
+    let mut tracer = Tracer::new(&scene);
+    tracer.kernels = kernels;
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let pixels: Vec<(u32, u32)> = (w / 2 - 1..=w / 2 + 1)
+        .flat_map(|x| (h / 4..3 * h / 4).map(move |y| (x, y)))
+        .collect();
+    trace_pixels(&tracer, &pixels)
+        .iter()
+        .filter(|tree| {
+            let hit = tree.samples[0].hit.as_ref();
+            !hit.is_some_and(|h| !h.inside && (h.object == "face -x" || h.object == "face -z"))
+        })
+        .count()
+}
+
+#[test]
+fn t1_a_cube_of_polygons_seen_along_an_edge_shows_no_crack() {
+    // The eye looks straight at the vertical edge where faces −x and −z meet.
+    assert_eq!(cracks(Kernels::Robust), 0);
+    assert!(
+        cracks(Kernels::Naive) > 0,
+        "the naive polygon test should let rays slip through the shared edge"
+    );
+}
+
+#[test]
+fn r4_the_tiny_sphere_casts_its_contact_shadow_only_with_robust_kernels() {
+    // The ray through pixel (60, 72) meets the tile just beside the tiny ball, in its shadow.
+    let scene = hard_scene("tiny-sphere.json");
+    let shadow_of = |kernels| {
+        let mut tracer = Tracer::new(&scene);
+        tracer.kernels = kernels;
+        let tree = trace_pixels(&tracer, &[(60, 72)]).remove(0);
+        let viewing = &tree.samples[0];
+        assert_eq!(viewing.hit.as_ref().map(|h| h.object.as_str()), Some("tile"));
+        viewing.children[0].outcome
+    };
+    assert_eq!(shadow_of(Kernels::Robust), whitted::recorder::Outcome::Blocked);
+    assert_eq!(shadow_of(Kernels::Naive), whitted::recorder::Outcome::Lit);
+}
