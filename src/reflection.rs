@@ -14,7 +14,12 @@ use crate::math::Vec3;
 #[must_use]
 pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
     debug_assert!((n.length() - 1.0).abs() < 1e-9, "reflect: n must be unit");
-    d - 2.0 * d.dot(n) * n
+    let r = d - 2.0 * d.dot(n) * n;
+    debug_assert!(
+        crate::math::is_finite3(r),
+        "reflect: the direction must be finite"
+    );
+    r
 }
 
 #[cfg(test)]

@@ -88,7 +88,12 @@ pub fn refract_with(i: Vec3, n: Vec3, eta_r: f64, cos_i: f64, k: f64) -> Option<
     if k < 0.0 {
         return None;
     }
-    ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).try_normalize()
+    let t = ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).try_normalize();
+    debug_assert!(
+        t.is_none_or(crate::math::is_finite3),
+        "refract: the direction must be finite"
+    );
+    t
 }
 
 /// The refracted direction with the test and the square root written as two separate

@@ -328,29 +328,144 @@ pub struct Case {
 
 /// Every case, in the catalogue's order.
 pub const CASES: &[Case] = &[
-    Case { id: "S1", name: "far (D = 1e2..1e7) and tiny (r = 1e-4) spheres", has_naive: true, check: check_s1 },
-    Case { id: "S2", name: "origin just outside the sphere, near root", has_naive: true, check: check_s2 },
-    Case { id: "S3", name: "ground sphere R = 1e6 seen from 1.7 above", has_naive: true, check: check_s3 },
-    Case { id: "S4", name: "tangent band r(1 -/+ 1e-k), k <= 8", has_naive: true, check: check_s4 },
-    Case { id: "S5", name: "origin at the centre; ray through the centre", has_naive: true, check: check_s5 },
-    Case { id: "S6", name: "origin inside the sphere", has_naive: true, check: check_s6 },
-    Case { id: "S7", name: "sphere behind the ray", has_naive: true, check: check_s7 },
-    Case { id: "R1", name: "self-hits, scale 1e-3..1e4, moved up to 1e5", has_naive: true, check: check_r1 },
-    Case { id: "R2", name: "light leaks through the surface left", has_naive: true, check: check_r2 },
-    Case { id: "R3", name: "grazing outgoing rays (n.l < 1e-3)", has_naive: true, check: check_r3 },
-    Case { id: "R4", name: "contact shadow under a resting sphere", has_naive: true, check: check_r4 },
-    Case { id: "R5", name: "shadow ray ending on a lamp on the ceiling", has_naive: true, check: check_r5 },
-    Case { id: "R6", name: "origin offset to the side the ray leaves on", has_naive: false, check: check_r6 },
-    Case { id: "R7", name: "hit points with zero coordinates", has_naive: true, check: check_r7 },
-    Case { id: "T1", name: "rays at shared edges and vertices of a mesh", has_naive: true, check: check_t1 },
-    Case { id: "T2", name: "tiny and huge polygons (edge 1e-5..1e5)", has_naive: true, check: check_t2 },
-    Case { id: "T3", name: "re-hits of the polygon a ray leaves", has_naive: true, check: check_t3 },
-    Case { id: "T4", name: "rays parallel to or in a polygon's plane", has_naive: true, check: check_t4 },
-    Case { id: "T5", name: "degenerate polygons rejected at load", has_naive: false, check: check_t5 },
-    Case { id: "F1", name: "total internal reflection near the critical angle", has_naive: true, check: check_f1 },
-    Case { id: "F2", name: "Snell's invariant both ways; refracting back", has_naive: false, check: check_f2 },
-    Case { id: "F3", name: "1000 chained reflections and refractions", has_naive: false, check: check_f3 },
-    Case { id: "F5", name: "radial ray through hollow glass spheres", has_naive: false, check: check_f5 },
+    Case {
+        id: "S1",
+        name: "far (D = 1e2..1e7) and tiny (r = 1e-4) spheres",
+        has_naive: true,
+        check: check_s1,
+    },
+    Case {
+        id: "S2",
+        name: "origin just outside the sphere, near root",
+        has_naive: true,
+        check: check_s2,
+    },
+    Case {
+        id: "S3",
+        name: "ground sphere R = 1e6 seen from 1.7 above",
+        has_naive: true,
+        check: check_s3,
+    },
+    Case {
+        id: "S4",
+        name: "tangent band r(1 -/+ 1e-k), k <= 8",
+        has_naive: true,
+        check: check_s4,
+    },
+    Case {
+        id: "S5",
+        name: "origin at the centre; ray through the centre",
+        has_naive: true,
+        check: check_s5,
+    },
+    Case {
+        id: "S6",
+        name: "origin inside the sphere",
+        has_naive: true,
+        check: check_s6,
+    },
+    Case {
+        id: "S7",
+        name: "sphere behind the ray",
+        has_naive: true,
+        check: check_s7,
+    },
+    Case {
+        id: "R1",
+        name: "self-hits, scale 1e-3..1e4, moved up to 1e5",
+        has_naive: true,
+        check: check_r1,
+    },
+    Case {
+        id: "R2",
+        name: "light leaks through the surface left",
+        has_naive: true,
+        check: check_r2,
+    },
+    Case {
+        id: "R3",
+        name: "grazing outgoing rays (n.l < 1e-3)",
+        has_naive: true,
+        check: check_r3,
+    },
+    Case {
+        id: "R4",
+        name: "contact shadow under a resting sphere",
+        has_naive: true,
+        check: check_r4,
+    },
+    Case {
+        id: "R5",
+        name: "shadow ray ending on a lamp on the ceiling",
+        has_naive: true,
+        check: check_r5,
+    },
+    Case {
+        id: "R6",
+        name: "origin offset to the side the ray leaves on",
+        has_naive: false,
+        check: check_r6,
+    },
+    Case {
+        id: "R7",
+        name: "hit points with zero coordinates",
+        has_naive: true,
+        check: check_r7,
+    },
+    Case {
+        id: "T1",
+        name: "rays at shared edges and vertices of a mesh",
+        has_naive: true,
+        check: check_t1,
+    },
+    Case {
+        id: "T2",
+        name: "tiny and huge polygons (edge 1e-5..1e5)",
+        has_naive: true,
+        check: check_t2,
+    },
+    Case {
+        id: "T3",
+        name: "re-hits of the polygon a ray leaves",
+        has_naive: true,
+        check: check_t3,
+    },
+    Case {
+        id: "T4",
+        name: "rays parallel to or in a polygon's plane",
+        has_naive: true,
+        check: check_t4,
+    },
+    Case {
+        id: "T5",
+        name: "degenerate polygons rejected at load",
+        has_naive: false,
+        check: check_t5,
+    },
+    Case {
+        id: "F1",
+        name: "total internal reflection near the critical angle",
+        has_naive: true,
+        check: check_f1,
+    },
+    Case {
+        id: "F2",
+        name: "Snell's invariant both ways; refracting back",
+        has_naive: false,
+        check: check_f2,
+    },
+    Case {
+        id: "F3",
+        name: "1000 chained reflections and refractions",
+        has_naive: false,
+        check: check_f3,
+    },
+    Case {
+        id: "F5",
+        name: "radial ray through hollow glass spheres",
+        has_naive: false,
+        check: check_f5,
+    },
 ];
 
 /// The case with the given id.
@@ -692,7 +807,9 @@ fn check_r4(kernels: Kernels, effort: Effort) -> Tally {
         let floor = floor(ground, 10.0 * radius);
         // A point of the floor at most 0.3 r from the contact point, hit from above.
         let spot = ground
-            + radius * rng.range(0.0, 0.3) * Vec3::new(rng.range(-1.0, 1.0), 0.0, rng.range(-1.0, 1.0));
+            + radius
+                * rng.range(0.0, 0.3)
+                * Vec3::new(rng.range(-1.0, 1.0), 0.0, rng.range(-1.0, 1.0));
         let eye = spot + radius * Vec3::new(3.0, 0.5, 0.2);
         let ray = ray_through(eye, spot);
         // The floor point is found by the robust test for both variants: only the shadow
@@ -888,7 +1005,9 @@ fn mesh(rng: &mut Rng, origin: Vec3, h: f64, n: usize) -> Mesh {
                         vertices[j + 1][i + 1],
                         vertices[j + 1][i],
                     ];
-                    Shape::Polygon(Polygon::new(quad, None).expect("a jittered grid quad is convex"))
+                    Shape::Polygon(
+                        Polygon::new(quad, None).expect("a jittered grid quad is convex"),
+                    )
                 })
                 .collect()
         })
@@ -933,8 +1052,9 @@ fn check_t1(kernels: Kernels, effort: Effort) -> Tally {
                 }
             };
             let side = if rng.below(2) == 0 { 1.0 } else { -1.0 };
-            let steep = (side * mesh.normal + 0.5 * rng.range(0.0, 1.0) * rng.perpendicular(mesh.normal))
-                .normalize();
+            let steep = (side * mesh.normal
+                + 0.5 * rng.range(0.0, 1.0) * rng.perpendicular(mesh.normal))
+            .normalize();
             let ray = ray_through(target + h * rng.log_uniform(1.0, 100.0) * steep, target);
             let hit = around.iter().any(|&(i, j)| {
                 mesh.quads[j][i]
@@ -962,10 +1082,11 @@ fn check_t2(kernels: Kernels, effort: Effort) -> Tally {
         // A point well inside the fan triangle (p0, p1, p2).
         let (w1, w2) = (rng.range(0.1, 0.45), rng.range(0.1, 0.45));
         let target = a + w1 * (b - a) + w2 * (c - a);
-        let origin = target + size * rng.log_uniform(1.0, 1e5) * {
-            let w = rng.hemisphere(quad.normal);
-            (w + quad.normal).normalize()
-        };
+        let origin = target
+            + size * rng.log_uniform(1.0, 1e5) * {
+                let w = rng.hemisphere(quad.normal);
+                (w + quad.normal).normalize()
+            };
         let shape = Shape::Polygon(quad);
         tally.record(
             shape
@@ -994,7 +1115,13 @@ fn check_t3(kernels: Kernels, effort: Effort) -> Tally {
     let mut triangles = 0;
     while triangles < effort.per_config * 2 / per_triangle {
         let v: Vec<Vec3> = (0..3)
-            .map(|_| Vec3::new(coordinate(&mut rng), coordinate(&mut rng), coordinate(&mut rng)))
+            .map(|_| {
+                Vec3::new(
+                    coordinate(&mut rng),
+                    coordinate(&mut rng),
+                    coordinate(&mut rng),
+                )
+            })
             .collect();
         let Ok(polygon) = Polygon::new(v.clone(), None) else {
             continue;
@@ -1033,7 +1160,13 @@ fn check_t4(kernels: Kernels, effort: Effort) -> Tally {
         let tilt = [0.0, f64::EPSILON, -f64::EPSILON][rng.below(3)];
         let d = Vec3::new(phi.cos(), tilt, phi.sin()).normalize();
         let height = [0.0, scale * rng.range(-1.0, 1.0)][rng.below(2)];
-        let origin = centre + Vec3::new(scale * rng.range(-2.0, 2.0), height, scale * rng.range(-2.0, 2.0)) - 3.0 * scale * d;
+        let origin = centre
+            + Vec3::new(
+                scale * rng.range(-2.0, 2.0),
+                height,
+                scale * rng.range(-2.0, 2.0),
+            )
+            - 3.0 * scale * d;
         let origin = Vec3::new(origin.x, centre.y + height, origin.z);
         let ray = Ray::new(origin, d);
         let hit = plane.intersect(&ray, f64::INFINITY, kernels);
@@ -1113,7 +1246,12 @@ fn check_f1(kernels: Kernels, effort: Effort) -> Tally {
     for k in 2..=14 {
         for _ in 0..effort.per_config / 20 {
             let side = if rng.below(2) == 0 { 1.0 } else { -1.0 };
-            one(&mut rng, theta_c + side * 10f64.powi(-k), Some(side > 0.0), &mut tally);
+            one(
+                &mut rng,
+                theta_c + side * 10f64.powi(-k),
+                Some(side > 0.0),
+                &mut tally,
+            );
         }
     }
     // Inside the ambiguous band, 2001 angles 10⁻¹⁷ rad apart around θc, where either
@@ -1126,9 +1264,9 @@ fn check_f1(kernels: Kernels, effort: Effort) -> Tally {
             Kernels::Robust => refract(d, n, eta_r),
             Kernels::Naive => refract_naive(d, n, eta_r),
         };
-        tally.record(t.is_none_or(|t| {
-            crate::math::is_finite3(t) && (t.length() - 1.0).abs() <= 4.0 * U
-        }));
+        tally.record(
+            t.is_none_or(|t| crate::math::is_finite3(t) && (t.length() - 1.0).abs() <= 4.0 * U),
+        );
     }
     tally
 }
@@ -1302,9 +1440,7 @@ pub fn run_all(effort: Effort) -> Vec<Row> {
         .iter()
         .map(|case| Row {
             case,
-            naive: case
-                .has_naive
-                .then(|| timed(case, Kernels::Naive, effort)),
+            naive: case.has_naive.then(|| timed(case, Kernels::Naive, effort)),
             robust: timed(case, Kernels::Robust, effort),
         })
         .collect()
@@ -1342,7 +1478,8 @@ pub fn table(rows: &[Row]) -> String {
             per_trial(robust, robust_time)
         );
     }
-    let failing = |pick: fn(&Row) -> Option<u64>| rows.iter().filter_map(pick).filter(|&f| f > 0).count();
+    let failing =
+        |pick: fn(&Row) -> Option<u64>| rows.iter().filter_map(pick).filter(|&f| f > 0).count();
     out += &format!(
         "cases failed: naive {} of {}, robust {} of {}\n",
         failing(|r| r.naive.map(|(t, _)| t.failures)),
@@ -1359,11 +1496,14 @@ mod tests {
 
     #[test]
     fn double_double_is_exact_where_f64_is_not() {
-        // (1 + 2⁻⁶⁰)² − 1 = 2⁻⁵⁹ + 2⁻¹²⁰: f64 gives 0.
+        // (1 + 2⁻⁶⁰)² − 1 = 2⁻⁵⁹ + 2⁻¹²⁰: f64 gives 0, double-double 2⁻⁵⁹ (the 2⁻¹²⁰
+        // is below its 106 bits).
         let x = Dd::from_f64(1.0).add(Dd::from_f64(2f64.powi(-60)));
+        assert_eq!((x.hi, x.lo), (1.0, 2f64.powi(-60)));
         let y = x.mul(x).sub(Dd::from_f64(1.0));
-        assert_eq!(y.hi, 2f64.powi(-59));
-        assert_eq!(y.lo, 2f64.powi(-120));
+        assert_eq!(y.to_f64(), 2f64.powi(-59));
+        let f = 1.0 + 2f64.powi(-60);
+        assert_eq!(f * f - 1.0, 0.0);
         let third = Dd::from_f64(1.0).div(Dd::from_f64(3.0));
         let back = third.mul(Dd::from_f64(3.0)).sub(Dd::from_f64(1.0));
         assert!(back.to_f64().abs() < 1e-31);

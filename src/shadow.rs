@@ -32,6 +32,10 @@ pub fn shadow_ray(
     let (towards, _) = to_light(surface.point, light)?;
     let origin = surface.spawn_origin(towards, kernels);
     let (direction, distance) = to_light(origin, light)?;
+    debug_assert!(
+        crate::math::is_finite3(direction) && distance.is_finite(),
+        "a shadow ray must be finite"
+    );
     Some((Ray::new(origin, direction), distance * SHADOW_REACH))
 }
 

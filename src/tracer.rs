@@ -161,6 +161,7 @@ impl<'s> Tracer<'s> {
                 }
             }
         }
+        debug_assert!(is_finite3(local), "the local intensity must be finite");
         recorder.local(local);
 
         // Refraction is decided first: on total internal reflection its share Kt goes to the

@@ -200,7 +200,8 @@ fn f5_off_axis_ray_obeys_snell_at_all_four_boundaries_of_the_hollow_sphere() {
         let sin_i = hit.normal.cross(d).length();
         let sin_t = hit.normal.cross(t).length();
         assert!(
-            (snell.eta_i * sin_i - snell.eta_t * sin_t).abs() <= 8.0 * U * snell.eta_i.max(snell.eta_t),
+            (snell.eta_i * sin_i - snell.eta_t * sin_t).abs()
+                <= 8.0 * U * snell.eta_i.max(snell.eta_t),
             "Snell's law at {}: {} sin θi = {}, {} sin θt = {}",
             hit.object,
             snell.eta_i,
@@ -227,7 +228,10 @@ fn the_naive_kernels_fail_cases_that_the_robust_ones_pass() {
         .map(|r| r.case.id)
         .collect();
     for id in ["S1", "S2", "S4", "S6", "R2", "R4", "T1", "T2", "F1"] {
-        assert!(failing.contains(&id), "naive kernels pass {id}: {failing:?}");
+        assert!(
+            failing.contains(&id),
+            "naive kernels pass {id}: {failing:?}"
+        );
     }
     assert!(rows.iter().all(|r| r.robust.0.failures == 0));
     let table = robustness::table(&rows);
@@ -300,10 +304,8 @@ fn f6_every_hard_scene_renders_finite_pixels_with_both_kernels() {
 fn s8_r1_the_room_scaled_by_1e_minus_3_or_moved_by_1e5_renders_like_the_original() {
     let original = render_bytes(&hard_scene("room.json"), Kernels::Robust);
     for name in ["room-scaled.json", "room-translated.json"] {
-        let share = share_within_one_level(
-            &original,
-            &render_bytes(&hard_scene(name), Kernels::Robust),
-        );
+        let share =
+            share_within_one_level(&original, &render_bytes(&hard_scene(name), Kernels::Robust));
         assert!(
             share >= 0.995,
             "{name}: only {:.2} % of pixels within 1/255 of the original",
@@ -361,9 +363,15 @@ fn r4_the_tiny_sphere_casts_its_contact_shadow_only_with_robust_kernels() {
         tracer.kernels = kernels;
         let tree = trace_pixels(&tracer, &[(60, 72)]).remove(0);
         let viewing = &tree.samples[0];
-        assert_eq!(viewing.hit.as_ref().map(|h| h.object.as_str()), Some("tile"));
+        assert_eq!(
+            viewing.hit.as_ref().map(|h| h.object.as_str()),
+            Some("tile")
+        );
         viewing.children[0].outcome
     };
-    assert_eq!(shadow_of(Kernels::Robust), whitted::recorder::Outcome::Blocked);
+    assert_eq!(
+        shadow_of(Kernels::Robust),
+        whitted::recorder::Outcome::Blocked
+    );
     assert_eq!(shadow_of(Kernels::Naive), whitted::recorder::Outcome::Lit);
 }

@@ -9,7 +9,7 @@ pub mod sphere;
 
 use serde::Serialize;
 
-use crate::math::{offset_ray_origin, Vec2, Vec3};
+use crate::math::{is_finite3, offset_ray_origin, Vec2, Vec3};
 use crate::ray::Ray;
 
 pub use polygon::{
@@ -70,12 +70,15 @@ impl SurfacePoint {
     /// the point itself and rely on [`NAIVE_T_MIN`].
     #[must_use]
     pub fn spawn_origin(&self, direction: Vec3, kernels: Kernels) -> Vec3 {
-        match kernels {
+        debug_assert!(is_finite3(direction), "spawned direction must be finite");
+        let origin = match kernels {
             Kernels::Robust => {
                 offset_ray_origin(self.point, self.error, self.outward_normal, direction)
             }
             Kernels::Naive => self.point,
-        }
+        };
+        debug_assert!(is_finite3(origin), "spawned origin must be finite");
+        origin
     }
 }
 
@@ -83,6 +86,15 @@ impl Shape {
     /// The ray's closest hit with this shape in `(0, t_max)`.
     #[must_use]
     pub fn intersect(&self, ray: &Ray, t_max: f64, kernels: Kernels) -> Option<ShapeHit> {
+        let hit = self.intersect_unchecked(ray, t_max, kernels);
+        debug_assert!(
+            hit.is_none_or(|h| h.t.is_finite() && h.t > 0.0),
+            "an intersection must be at a finite t > 0"
+        );
+        hit
+    }
+
+    fn intersect_unchecked(&self, ray: &Ray, t_max: f64, kernels: Kernels) -> Option<ShapeHit> {
         match (self, kernels) {
             (Self::Sphere(s), Kernels::Robust) => {
                 intersect_sphere(ray, s, t_max).map(|t| ShapeHit { t, fan: None })
@@ -143,6 +155,19 @@ impl Shape {
     /// The full surface point for a hit that [`Shape::intersect`] returned.
     #[must_use]
     pub fn surface_point(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
+        let surface = self.surface_point_unchecked(ray, hit);
+        debug_assert!(
+            is_finite3(surface.point) && is_finite3(surface.error),
+            "a hit point and its error bound must be finite"
+        );
+        debug_assert!(
+            (surface.outward_normal.length() - 1.0).abs() <= 1e-12,
+            "a normal must be finite and unit"
+        );
+        surface
+    }
+
+    fn surface_point_unchecked(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
         match self {
             Self::Sphere(s) => {
                 let (point, error) = sphere::sphere_hit_point(ray, s, hit.t);
