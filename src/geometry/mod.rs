@@ -126,6 +126,11 @@ impl Shape {
     ) {
         match (self, kernels) {
             (Self::Sphere(s), Kernels::Robust) => {
+                // Outside and pointing away: no crossing, and no square root spent.
+                let f = ray.origin - s.center;
+                if ray.direction.dot(f) > 0.0 && f.dot(f) > s.radius * s.radius {
+                    return;
+                }
                 if let Some((t0, t1)) = sphere::sphere_roots(ray, s) {
                     let t_min = sphere::sphere_t_min(ray, s);
                     for t in [t0, t1] {

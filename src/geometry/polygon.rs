@@ -205,24 +205,48 @@ pub struct TriangleHit {
 /// cannot be told from zero given the rounding error of the computation (pbrt's δt bound).
 #[must_use]
 pub fn intersect_triangle(ray: &Ray, triangle: [Vec3; 3], t_max: f64) -> Option<TriangleHit> {
-    // Step 1: a frame where the ray starts at the origin and runs mostly along +z.
-    let kz = max_axis(ray.direction);
-    let kx = (kz + 1) % 3;
-    let ky = (kx + 1) % 3;
-    let d = permute(ray.direction, kx, ky, kz);
-    let mut p0 = permute(triangle[0] - ray.origin, kx, ky, kz);
-    let mut p1 = permute(triangle[1] - ray.origin, kx, ky, kz);
-    let mut p2 = permute(triangle[2] - ray.origin, kx, ky, kz);
+    let frame = RayFrame::new(ray);
+    let [p0, p1, p2] = triangle.map(|p| frame.transform(p));
+    triangle_in_frame(p0, p1, p2, t_max)
+}
 
-    // Step 2: shear the ray onto the z axis.
-    let shear_x = -d.x / d.z;
-    let shear_y = -d.y / d.z;
-    let shear_z = 1.0 / d.z;
-    for p in [&mut p0, &mut p1, &mut p2] {
-        p.x += shear_x * p.z;
-        p.y += shear_y * p.z;
+/// Steps 1 and 2 of the watertight test for one ray: the permutation that makes the ray's
+/// largest direction component `z`, and the shear that turns the ray into the `+z` axis.
+/// Computed once per ray and polygon; every vertex goes through the same arithmetic, so a
+/// vertex shared by two polygons lands on exactly the same point in both.
+#[derive(Clone, Copy, Debug)]
+struct RayFrame {
+    origin: Vec3,
+    axes: (usize, usize, usize),
+    shear: Vec3,
+}
+
+impl RayFrame {
+    fn new(ray: &Ray) -> Self {
+        let kz = max_axis(ray.direction);
+        let kx = (kz + 1) % 3;
+        let ky = (kx + 1) % 3;
+        let d = permute(ray.direction, kx, ky, kz);
+        Self {
+            origin: ray.origin,
+            axes: (kx, ky, kz),
+            shear: Vec3::new(-d.x / d.z, -d.y / d.z, 1.0 / d.z),
+        }
     }
 
+    /// `p` translated by `−e`, permuted and sheared (with `z` scaled by `1/dz`).
+    fn transform(&self, p: Vec3) -> Vec3 {
+        let (kx, ky, kz) = self.axes;
+        let mut q = permute(p - self.origin, kx, ky, kz);
+        q.x += self.shear.x * q.z;
+        q.y += self.shear.y * q.z;
+        q.z *= self.shear.z;
+        q
+    }
+}
+
+/// Steps 3 and 4 of the watertight test, on vertices already in the ray's frame.
+fn triangle_in_frame(p0: Vec3, p1: Vec3, p2: Vec3, t_max: f64) -> Option<TriangleHit> {
     // Step 3: edge functions; plain products, so that opposite edges are exact negatives.
     let e0 = p1.x * p2.y - p1.y * p2.x;
     let e1 = p2.x * p0.y - p2.y * p0.x;
@@ -236,9 +260,6 @@ pub fn intersect_triangle(ray: &Ray, triangle: [Vec3; 3], t_max: f64) -> Option<
     }
 
     // Step 4: the scaled distance, compared before dividing.
-    p0.z *= shear_z;
-    p1.z *= shear_z;
-    p2.z *= shear_z;
     let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
     if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
         return None;
@@ -263,6 +284,7 @@ pub fn intersect_triangle(ray: &Ray, triangle: [Vec3; 3], t_max: f64) -> Option<
     if t <= delta_t {
         return None;
     }
+    debug_assert!(t.is_finite());
     Some(TriangleHit {
         t,
         barycentric: [e0 * inv_det, e1 * inv_det, e2 * inv_det],
@@ -285,10 +307,24 @@ pub struct PolygonHit {
 /// fan triangle (see [`intersect_triangle`]).
 #[must_use]
 pub fn intersect_polygon(ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<PolygonHit> {
+    // Each vertex is moved into the ray's frame once, however many fan triangles share it.
+    const ON_STACK: usize = 8;
+    let frame = RayFrame::new(ray);
+    let mut stack = [Vec3::ZERO; ON_STACK];
+    let heap: Vec<Vec3>;
+    let moved: &[Vec3] = if polygon.vertices.len() <= ON_STACK {
+        for (m, v) in stack.iter_mut().zip(&polygon.vertices) {
+            *m = frame.transform(*v);
+        }
+        &stack[..polygon.vertices.len()]
+    } else {
+        heap = polygon.vertices.iter().map(|v| frame.transform(*v)).collect();
+        &heap
+    };
     let mut best: Option<PolygonHit> = None;
     for fan in 0..polygon.fan_len() {
         let limit = best.map_or(t_max, |b| b.t);
-        if let Some(hit) = intersect_triangle(ray, polygon.fan_triangle(fan), limit) {
+        if let Some(hit) = triangle_in_frame(moved[0], moved[fan + 1], moved[fan + 2], limit) {
             best = Some(PolygonHit {
                 t: hit.t,
                 fan,

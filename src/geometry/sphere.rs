@@ -93,23 +93,29 @@ pub fn sphere_roots(ray: &Ray, sphere: &Sphere) -> Option<(f64, f64)> {
 /// The smallest `t` that the robust roots can tell from zero, for this ray and sphere.
 ///
 /// ```text
-/// t_min = 8 u (|e − c| + R)
+/// t_min = 8 u (|e − c|₁ + R)          (|v|₁ = |vx| + |vy| + |vz| ≥ |v|: no square root)
 /// ```
 /// The stable roots are accurate to 5.6 u(|f| + R) (measured, Ray Tracing Gems ch. 7);
 /// a root below this bound may be a rounding of zero or of a negative value, as for a ray
 /// that starts on the sphere's surface.
 #[must_use]
 pub fn sphere_t_min(ray: &Ray, sphere: &Sphere) -> f64 {
-    8.0 * UNIT_ROUNDOFF * ((ray.origin - sphere.center).length() + sphere.radius)
+    let f = (ray.origin - sphere.center).abs();
+    8.0 * UNIT_ROUNDOFF * (f.x + f.y + f.z + sphere.radius)
 }
 
 /// The ray's first hit with the sphere in `(t_min, t_max)`, robust form (see [`sphere_roots`]).
 ///
 /// Returns the distance `t` of the closest valid root, or `None` for a miss. Roots with
 /// `t < 0` are behind the ray and are rejected (slide 15); so is a root too close to zero
-/// to be told from it ([`sphere_t_min`]).
+/// to be told from it ([`sphere_t_min`]). A ray that starts outside the sphere
+/// (`C > 0`) and points away from it (`B > 0`) is rejected before any square root.
 #[must_use]
 pub fn intersect_sphere(ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
+    let f = ray.origin - sphere.center;
+    if ray.direction.dot(f) > 0.0 && f.dot(f) > sphere.radius * sphere.radius {
+        return None;
+    }
     let (t0, t1) = sphere_roots(ray, sphere)?;
     let t_min = sphere_t_min(ray, sphere);
     [t0, t1].into_iter().find(|&t| t > t_min && t < t_max)
