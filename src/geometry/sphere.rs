@@ -75,8 +75,7 @@ pub fn sphere_roots(ray: &Ray, sphere: &Sphere) -> Option<(f64, f64)> {
     let c = f.dot(f) - sphere.radius * sphere.radius;
     // The part of f perpendicular to d: its length is the distance from the centre to the line.
     let perpendicular = f - (b / a) * d;
-    let distance = perpendicular.length();
-    let delta = (sphere.radius + distance) * (sphere.radius - distance);
+    let delta = sphere.radius * sphere.radius - perpendicular.dot(perpendicular);
     if delta < 0.0 {
         return None;
     }
