@@ -275,10 +275,11 @@ fn share_within_one_level(a: &[u8], b: &[u8]) -> f64 {
     close as f64 / (a.len() / 3) as f64
 }
 
-const HARD_SCENES: [&str; 7] = [
+const HARD_SCENES: [&str; 8] = [
     "room.json",
     "room-scaled.json",
     "room-translated.json",
+    "room-far.json",
     "tiny-sphere.json",
     "planet.json",
     "glass-on-mirror.json",
@@ -323,6 +324,59 @@ fn s8_r1_the_room_scaled_by_1e_minus_3_or_moved_by_1e5_renders_like_the_original
         "the naive kernels render the scaled room like the original ({:.2} %)",
         100.0 * naive
     );
+}
+
+#[test]
+fn s8_r1_the_room_moved_by_1e12_renders_like_the_original_only_with_robust_kernels() {
+    // At 10¹² an ulp is 1.2e-4, more than the naive epsilon: hit points land below their
+    // surface and the surfaces shadow themselves (acne). Moved by only 10⁵ (ulp 1.5e-11),
+    // f64 hides the problem from both variants.
+    let original = render_bytes(&hard_scene("room.json"), Kernels::Robust);
+    let far = hard_scene("room-far.json");
+    let robust = share_within_one_level(&original, &render_bytes(&far, Kernels::Robust));
+    assert!(robust >= 0.995, "robust: {:.2} %", 100.0 * robust);
+    let naive = share_within_one_level(&original, &render_bytes(&far, Kernels::Naive));
+    assert!(naive < 0.995, "naive: {:.2} %", 100.0 * naive);
+    let moved = share_within_one_level(
+        &original,
+        &render_bytes(&hard_scene("room-translated.json"), Kernels::Naive),
+    );
+    assert!(moved >= 0.995, "naive, moved by 1e5: {:.2} %", 100.0 * moved);
+}
+
+/// The pictures of `lessons/10-numerical-stability.md`: each is what
+/// `whitted render scenes/hard/SCENE.json --kernels K -o 10-SCENE-K.png` makes.
+#[test]
+fn the_lessons_pictures_are_what_the_commands_make_today() {
+    let images = Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/images");
+    for name in ["room-scaled", "room-translated", "room-far", "tiny-sphere", "cube-edge"] {
+        let scene = hard_scene(&format!("{name}.json"));
+        for (variant, kernels) in [("naive", Kernels::Naive), ("robust", Kernels::Robust)] {
+            let file = images.join(format!("10-{name}-{variant}.png"));
+            let committed = image::open(&file)
+                .unwrap_or_else(|e| panic!("{}: {e}", file.display()))
+                .to_rgb8();
+            assert_eq!(
+                (committed.width(), committed.height()),
+                (scene.camera.width, scene.camera.height),
+                "{}",
+                file.display()
+            );
+            let fresh = render_bytes(&scene, kernels);
+            let worst = committed
+                .as_raw()
+                .iter()
+                .zip(&fresh)
+                .map(|(a, b)| a.abs_diff(*b))
+                .max()
+                .unwrap_or(0);
+            assert!(
+                worst <= 1,
+                "{}: differs by {worst}/255 from today's render",
+                file.display()
+            );
+        }
+    }
 }
 
 /// Viewing rays of the three middle columns that hit the cube but slip between the two
