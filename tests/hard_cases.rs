@@ -341,7 +341,11 @@ fn s8_r1_the_room_moved_by_1e12_renders_like_the_original_only_with_robust_kerne
         &original,
         &render_bytes(&hard_scene("room-translated.json"), Kernels::Naive),
     );
-    assert!(moved >= 0.995, "naive, moved by 1e5: {:.2} %", 100.0 * moved);
+    assert!(
+        moved >= 0.995,
+        "naive, moved by 1e5: {:.2} %",
+        100.0 * moved
+    );
 }
 
 /// The pictures of `lessons/10-numerical-stability.md`: each is what
@@ -349,7 +353,13 @@ fn s8_r1_the_room_moved_by_1e12_renders_like_the_original_only_with_robust_kerne
 #[test]
 fn the_lessons_pictures_are_what_the_commands_make_today() {
     let images = Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/images");
-    for name in ["room-scaled", "room-translated", "room-far", "tiny-sphere", "cube-edge"] {
+    for name in [
+        "room-scaled",
+        "room-translated",
+        "room-far",
+        "tiny-sphere",
+        "cube-edge",
+    ] {
         let scene = hard_scene(&format!("{name}.json"));
         for (variant, kernels) in [("naive", Kernels::Naive), ("robust", Kernels::Robust)] {
             let file = images.join(format!("10-{name}-{variant}.png"));

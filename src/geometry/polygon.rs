@@ -318,7 +318,11 @@ pub fn intersect_polygon(ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<Pol
         }
         &stack[..polygon.vertices.len()]
     } else {
-        heap = polygon.vertices.iter().map(|v| frame.transform(*v)).collect();
+        heap = polygon
+            .vertices
+            .iter()
+            .map(|v| frame.transform(*v))
+            .collect();
         &heap
     };
     let mut best: Option<PolygonHit> = None;
