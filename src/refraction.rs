@@ -226,6 +226,30 @@ mod tests {
     }
 
     #[test]
+    fn the_two_formula_variant_agrees_away_from_the_critical_angle_only() {
+        let d = Vec3::new(0.3, -0.9, 0.2).normalize();
+        let (a, b) = (
+            refract(d, Vec3::Y, 1.0 / 1.5),
+            refract_naive(d, Vec3::Y, 1.0 / 1.5),
+        );
+        assert!((a.unwrap() - b.unwrap()).length() < 1e-15);
+        // Glass to air within 5·10⁻¹⁵ rad of θc = asin(1/1.5), about non-axis normals: the
+        // test and the square root of the naive form disagree for some rays (NaN), the
+        // single radicand never does.
+        let theta_c = (1.0f64 / 1.5).asin();
+        let mut nan = 0;
+        for j in -500..=500 {
+            let theta = theta_c + f64::from(j) * 1e-17;
+            let n = Vec3::new(0.3 + 1e-3 * f64::from(j), 0.8, -0.52).normalize();
+            let tangent = n.cross(Vec3::new(0.6, 0.1, 0.8)).normalize();
+            let d = (theta.sin() * tangent - theta.cos() * n).normalize();
+            assert!(refract(d, n, 1.5).is_none_or(|t| t.is_finite()));
+            nan += usize::from(refract_naive(d, n, 1.5).is_some_and(|t| t.is_nan()));
+        }
+        assert!(nan > 0, "the naive form should produce NaN in the band");
+    }
+
+    #[test]
     fn medium_stack_nests_and_unwinds() {
         let air_in_glass = MediumStack::default().entered(3).entered(7);
         assert_eq!(air_in_glass.innermost(), Some(7));

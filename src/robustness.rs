@@ -13,6 +13,7 @@
 //! evaluation of the same rounded inputs in double-double arithmetic ([`Dd`], about 106
 //! bits), so that only the kernel's own error is measured.
 
+use std::ops::{Add, Div, Mul, Neg, Sub};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -83,48 +84,6 @@ impl Dd {
         self.hi + self.lo
     }
 
-    /// `self + other`.
-    #[must_use]
-    pub fn add(self, other: Self) -> Self {
-        let s = two_sum(self.hi, other.hi);
-        let t = two_sum(self.lo, other.lo);
-        let r = quick_two_sum(s.hi, s.lo + t.hi);
-        quick_two_sum(r.hi, r.lo + t.lo)
-    }
-
-    /// `−self`.
-    #[must_use]
-    pub fn neg(self) -> Self {
-        Self {
-            hi: -self.hi,
-            lo: -self.lo,
-        }
-    }
-
-    /// `self − other`.
-    #[must_use]
-    pub fn sub(self, other: Self) -> Self {
-        self.add(other.neg())
-    }
-
-    /// `self · other`.
-    #[must_use]
-    pub fn mul(self, other: Self) -> Self {
-        let p = two_prod(self.hi, other.hi);
-        quick_two_sum(p.hi, p.lo + (self.hi * other.lo + self.lo * other.hi))
-    }
-
-    /// `self / other`.
-    #[must_use]
-    pub fn div(self, other: Self) -> Self {
-        let q1 = self.hi / other.hi;
-        let r = self.sub(other.mul(Self::from_f64(q1)));
-        let q2 = r.hi / other.hi;
-        let r = r.sub(other.mul(Self::from_f64(q2)));
-        let q3 = r.hi / other.hi;
-        quick_two_sum(q1, q2).add(Self::from_f64(q3))
-    }
-
     /// `√self` (0 for a negative or zero argument).
     #[must_use]
     pub fn sqrt(self) -> Self {
@@ -134,6 +93,58 @@ impl Dd {
         let a = self.hi.sqrt();
         let r = self.sub(two_prod(a, a));
         quick_two_sum(a, r.hi / (2.0 * a))
+    }
+}
+
+impl Add for Dd {
+    type Output = Self;
+    /// `self + other`.
+    fn add(self, other: Self) -> Self {
+        let s = two_sum(self.hi, other.hi);
+        let t = two_sum(self.lo, other.lo);
+        let r = quick_two_sum(s.hi, s.lo + t.hi);
+        quick_two_sum(r.hi, r.lo + t.lo)
+    }
+}
+
+impl Neg for Dd {
+    type Output = Self;
+    /// `−self`.
+    fn neg(self) -> Self {
+        Self {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+}
+
+impl Sub for Dd {
+    type Output = Self;
+    /// `self − other`.
+    fn sub(self, other: Self) -> Self {
+        self + (-other)
+    }
+}
+
+impl Mul for Dd {
+    type Output = Self;
+    /// `self · other` (the product of the two low parts, below 106 bits, is dropped).
+    fn mul(self, other: Self) -> Self {
+        let p = two_prod(self.hi, other.hi);
+        quick_two_sum(p.hi, p.lo + (self.hi * other.lo + self.lo * other.hi))
+    }
+}
+
+impl Div for Dd {
+    type Output = Self;
+    /// `self / other`, by three steps of long division.
+    fn div(self, other: Self) -> Self {
+        let q1 = self.hi / other.hi;
+        let r = self - other * Self::from_f64(q1);
+        let q2 = r.hi / other.hi;
+        let r = r - other * Self::from_f64(q2);
+        let q3 = r.hi / other.hi;
+        quick_two_sum(q1, q2) + Self::from_f64(q3)
     }
 }
 
