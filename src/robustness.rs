@@ -1159,7 +1159,8 @@ fn check_t3(kernels: Kernels, effort: Effort) -> Tally {
 }
 
 /// T4: rays with `n · d = 0` (exactly, and within an ulp), starting on the polygon's plane
-/// or off it: no hit, and never a NaN.
+/// or off it: no hit, and never a NaN. On tilted polygons, where a ray can lie in the
+/// plane only up to rounding, a grazing hit is allowed but must be finite and on the plane.
 fn check_t4(kernels: Kernels, effort: Effort) -> Tally {
     let mut rng = Rng::new(0x74);
     let mut tally = Tally::default();
@@ -1182,6 +1183,21 @@ fn check_t4(kernels: Kernels, effort: Effort) -> Tally {
         let ray = Ray::new(origin, d);
         let hit = plane.intersect(&ray, f64::INFINITY, kernels);
         tally.record(hit.is_none());
+
+        // A tilted polygon and a ray in its plane up to rounding (n · d ≈ u): the rounded
+        // ray may graze it, but any hit is at a finite t, on the polygon's plane.
+        let Some(quad) = tilted_quad(&mut rng, centre, scale) else {
+            continue;
+        };
+        let n = quad.normal;
+        let along = rng.perpendicular(n);
+        let ray = Ray::new(centre - 3.0 * scale * along, along);
+        let shape = Shape::Polygon(quad);
+        let hit = shape.intersect(&ray, f64::INFINITY, kernels);
+        tally.record(hit.is_none_or(|h| {
+            let off_plane = (ray.at(h.t) - centre).dot(n).abs();
+            h.t.is_finite() && off_plane <= 8.0 * U * (centre.length() + 4.0 * scale)
+        }));
     }
     tally
 }
