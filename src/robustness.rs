@@ -721,8 +721,8 @@ fn check_s7(kernels: Kernels, effort: Effort) -> Tally {
 
 /// A sphere of radius `r` at a random place (up to 10⁵ from the origin), hit from outside
 /// by a ray from a random direction; returns the sphere and the surface point. `None`
-/// when the kernels miss it (counted by the other cases).
-fn hit_sphere(rng: &mut Rng, radius: f64, kernels: Kernels) -> Option<(Shape, SurfacePoint)> {
+/// when the robust test misses it (which S1–S7 would report).
+fn hit_sphere(rng: &mut Rng, radius: f64) -> Option<(Shape, SurfacePoint)> {
     let sphere = Sphere {
         center: rng.translation(1e5),
         radius,
@@ -733,7 +733,6 @@ fn hit_sphere(rng: &mut Rng, radius: f64, kernels: Kernels) -> Option<(Shape, Su
     let ray = ray_through(origin, target);
     // The hit point is found with the robust test for both variants, so that only the
     // spawning and the re-test differ.
-    let _ = kernels;
     let hit = shape.intersect(&ray, f64::INFINITY, Kernels::Robust)?;
     let surface = shape.surface_point(&ray, &hit);
     Some((shape, surface))
@@ -748,7 +747,7 @@ fn check_r1(kernels: Kernels, effort: Effort) -> Tally {
     let mut tally = Tally::default();
     for radius in SCALES {
         for _ in 0..effort.per_config {
-            let Some((shape, surface)) = hit_sphere(&mut rng, radius, kernels) else {
+            let Some((shape, surface)) = hit_sphere(&mut rng, radius) else {
                 continue;
             };
             let w = rng.hemisphere(surface.outward_normal);
@@ -766,7 +765,7 @@ fn check_r2(kernels: Kernels, effort: Effort) -> Tally {
     let mut tally = Tally::default();
     for radius in SCALES {
         for _ in 0..effort.per_config {
-            let Some((shape, surface)) = hit_sphere(&mut rng, radius, kernels) else {
+            let Some((shape, surface)) = hit_sphere(&mut rng, radius) else {
                 continue;
             };
             let w = rng.hemisphere(-surface.outward_normal);
@@ -783,7 +782,7 @@ fn check_r3(kernels: Kernels, effort: Effort) -> Tally {
     let mut tally = Tally::default();
     for radius in SCALES {
         for _ in 0..effort.per_config / 4 {
-            let Some((shape, surface)) = hit_sphere(&mut rng, radius, kernels) else {
+            let Some((shape, surface)) = hit_sphere(&mut rng, radius) else {
                 continue;
             };
             let n = surface.outward_normal;
@@ -915,7 +914,7 @@ fn check_r6(kernels: Kernels, effort: Effort) -> Tally {
     for _ in 0..effort.per_config * 4 {
         let scale = rng.log_uniform(1e-3, 1e4);
         let surface = if rng.below(2) == 0 {
-            match hit_sphere(&mut rng, scale, kernels) {
+            match hit_sphere(&mut rng, scale) {
                 Some((_, s)) => s,
                 None => continue,
             }
