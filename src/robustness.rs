@@ -1484,8 +1484,8 @@ fn per_trial(tally: Tally, time: Duration) -> String {
 #[must_use]
 pub fn table(rows: &[Row]) -> String {
     let mut out = format!(
-        "{:<4} {:<50} {:>8} {:>8} {:>8}  {:>10} {:>10}\n",
-        "case", "what", "trials", "naive", "robust", "naive/ray", "robust/ray"
+        "{:<4} {:<50} {:>8} {:>8} {:>8}  {:>12} {:>12}\n",
+        "case", "what", "trials", "naive", "robust", "naive/trial", "robust/trial"
     );
     for row in rows {
         let (robust, robust_time) = row.robust;
@@ -1494,7 +1494,7 @@ pub fn table(rows: &[Row]) -> String {
             None => ("-".to_string(), "-".to_string()),
         };
         out += &format!(
-            "{:<4} {:<50} {:>8} {:>8} {:>8}  {:>10} {:>10}\n",
+            "{:<4} {:<50} {:>8} {:>8} {:>8}  {:>12} {:>12}\n",
             row.case.id,
             row.case.name,
             robust.trials,
