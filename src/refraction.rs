@@ -96,7 +96,35 @@ pub fn refract_with(i: Vec3, n: Vec3, eta_r: f64, cos_i: f64, k: f64) -> Option<
     if k < 0.0 {
         return None;
     }
-    ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).try_normalize()
+    let t = ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).try_normalize();
+    debug_assert!(
+        t.is_none_or(crate::math::is_finite3),
+        "refract: the direction must be finite"
+    );
+    t
+}
+
+/// The refracted direction with the test and the square root written as two separate
+/// formulas, as textbook code often has them: the naive variant, kept to show what
+/// computing the radicand once buys.
+///
+/// ```text
+/// TIR  if  ηr sin θi > 1,   sin θi = |n × I|
+/// cos θt = √(1 − ηr² (1 − (n · I)²)),   T = (ηr (n · I) − cos θt) n − ηr I
+/// ```
+/// Within a few rounding errors of the critical angle the two formulas disagree: the test
+/// says "refract" while the radicand is negative, and `cos θt` (and `T`) is NaN. The tracer
+/// never calls it.
+#[must_use]
+pub fn refract_naive(d: Vec3, n: Vec3, eta_r: f64) -> Option<Vec3> {
+    let i = -d;
+    let cos_i = n.dot(i);
+    let sin_i = n.cross(i).length();
+    if eta_r * sin_i > 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - eta_r * eta_r * (1.0 - cos_i * cos_i)).sqrt();
+    Some(((eta_r * cos_i - cos_t) * n - eta_r * i).normalize())
 }
 
 /// The transparent objects a ray is inside, innermost last; each is a material index.
@@ -203,6 +231,30 @@ mod tests {
         // Leaving the glass along −t, the normal on that side is −y... reversing the path:
         let back = refract(-t, Vec3::NEG_Y, 1.5).unwrap();
         assert!((back + d).length() < 1e-15);
+    }
+
+    #[test]
+    fn the_two_formula_variant_agrees_away_from_the_critical_angle_only() {
+        let d = Vec3::new(0.3, -0.9, 0.2).normalize();
+        let (a, b) = (
+            refract(d, Vec3::Y, 1.0 / 1.5),
+            refract_naive(d, Vec3::Y, 1.0 / 1.5),
+        );
+        assert!((a.unwrap() - b.unwrap()).length() < 1e-15);
+        // Glass to air within 5·10⁻¹⁵ rad of θc = asin(1/1.5), about non-axis normals: the
+        // test and the square root of the naive form disagree for some rays (NaN), the
+        // single radicand never does.
+        let theta_c = (1.0f64 / 1.5).asin();
+        let mut nan = 0;
+        for j in -500..=500 {
+            let theta = theta_c + f64::from(j) * 1e-17;
+            let n = Vec3::new(0.3 + 1e-3 * f64::from(j), 0.8, -0.52).normalize();
+            let tangent = n.cross(Vec3::new(0.6, 0.1, 0.8)).normalize();
+            let d = (theta.sin() * tangent - theta.cos() * n).normalize();
+            assert!(refract(d, n, 1.5).is_none_or(|t| t.is_finite()));
+            nan += usize::from(refract_naive(d, n, 1.5).is_some_and(|t| t.is_nan()));
+        }
+        assert!(nan > 0, "the naive form should produce NaN in the band");
     }
 
     #[test]

@@ -4,6 +4,7 @@
 mod explain;
 mod render;
 mod stages;
+mod robustness;
 mod trace;
 
 use std::path::PathBuf;
@@ -49,6 +50,10 @@ pub enum Command {
     ///
     /// Example: whitted stages scenes/whitted-1980.json -o stages.png
     Stages(stages::StagesArgs),
+    /// Run the numerical hard cases with naive and robust kernels and print the failures.
+    ///
+    /// Example: whitted robustness --quick
+    Robustness(robustness::RobustnessArgs),
 }
 
 /// Options that change how a scene is traced, shared by every subcommand.
@@ -201,5 +206,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Trace(args) => trace::run(&args),
         Command::Explain(args) => explain::run(&args),
         Command::Stages(args) => stages::run(&args),
+        Command::Robustness(args) => robustness::run(&args),
     }
 }
