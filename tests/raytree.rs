@@ -772,7 +772,8 @@ fn trace_writes_json_and_svg_showing_total_internal_reflection() {
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
-        stdout.contains("not traced (total_internal_reflection: 1 − ηr²(1 − cos²θi) = -0.9098 < 0)"),
+        stdout
+            .contains("not traced (total_internal_reflection: 1 − ηr²(1 − cos²θi) = -0.9098 < 0)"),
         "{stdout}"
     );
     let svg_text = std::fs::read_to_string(&svg_path).unwrap();

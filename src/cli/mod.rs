@@ -3,8 +3,8 @@
 
 mod explain;
 mod render;
-mod stages;
 mod robustness;
+mod stages;
 mod trace;
 
 use std::path::PathBuf;
