@@ -11,7 +11,9 @@ use clap::{Args, Parser, Subcommand};
 use crate::effects::{Effect, Effects};
 use crate::error::{Error, Result};
 use crate::geometry::Kernels;
-use crate::sampling::Sampling;
+use crate::sampling::{
+    Antialiasing, Sampling, DEFAULT_ADAPTIVE_DEPTH, DEFAULT_ADAPTIVE_THRESHOLD, MAX_ADAPTIVE_DEPTH,
+};
 use crate::scene::{self, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS};
 use crate::tracer::Tracer;
 
@@ -69,6 +71,19 @@ pub struct SceneArgs {
     /// fixed epsilon, to see what goes wrong).
     #[arg(long, value_enum, default_value_t = Kernels::Robust)]
     pub kernels: Kernels,
+    /// Antialiasing: grid (the --samples N×N grid) or adaptive (Whitted's: trace the
+    /// pixel's corners, split squares whose corners differ by more than --aa-threshold,
+    /// down to --aa-depth).
+    #[arg(long, value_enum, default_value_t = Antialiasing::Grid)]
+    pub aa: Antialiasing,
+    /// Adaptive antialiasing: split a square when its corner colours differ by more than
+    /// this in some channel.
+    #[arg(long, default_value_t = DEFAULT_ADAPTIVE_THRESHOLD, value_parser = parse_threshold)]
+    pub aa_threshold: f64,
+    /// Adaptive antialiasing: the deepest split (at most 2^D × 2^D sub-squares per pixel).
+    #[arg(long, default_value_t = DEFAULT_ADAPTIVE_DEPTH,
+          value_parser = clap::value_parser!(u32).range(0..=i64::from(MAX_ADAPTIVE_DEPTH)))]
+    pub aa_depth: u32,
     /// Allow images larger than the default limit of 4096×4096 pixels.
     #[arg(long)]
     pub max_pixels: Option<u64>,
@@ -106,6 +121,15 @@ fn parse_weight(text: &str) -> std::result::Result<f64, String> {
         Ok(w) if (0.0..=1.0).contains(&w) => Ok(w),
         _ => Err(format!(
             "\"{text}\" is not a weight; expected a number from 0 to 1"
+        )),
+    }
+}
+
+fn parse_threshold(text: &str) -> std::result::Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        _ => Err(format!(
+            "\"{text}\" is not a threshold; expected a number ≥ 0, e.g. 0.02"
         )),
     }
 }
@@ -164,7 +188,13 @@ impl SceneArgs {
         Tracer {
             scene,
             kernels: self.kernels,
-            sampling: Sampling::Grid(self.samples),
+            sampling: match self.aa {
+                Antialiasing::Grid => Sampling::Grid(self.samples),
+                Antialiasing::Adaptive => Sampling::Adaptive {
+                    threshold: self.aa_threshold,
+                    depth: self.aa_depth,
+                },
+            },
         }
     }
 }

@@ -5,6 +5,7 @@
 //! (point, error bound, normal) is computed once, for the closest hit only.
 
 pub mod polygon;
+pub mod precision;
 pub mod sphere;
 
 use serde::Serialize;
@@ -28,6 +29,10 @@ pub enum Kernels {
     /// The lecture's formulas as printed, with a fixed epsilon (t > 1e-4) to keep
     /// secondary rays from re-hitting the surface they start on.
     Naive,
+    /// The robust tests computed in single precision (`f32`), see [`precision`].
+    RobustF32,
+    /// The lecture's formulas computed in single precision (`f32`), see [`precision`].
+    NaiveF32,
 }
 
 /// The fixed epsilon of the naive kernels: hits closer than this are ignored.
@@ -74,7 +79,13 @@ impl SurfacePoint {
             Kernels::Robust => {
                 offset_ray_origin(self.point, self.error, self.outward_normal, direction)
             }
-            Kernels::Naive => self.point,
+            Kernels::Naive | Kernels::NaiveF32 => self.point,
+            Kernels::RobustF32 => offset_ray_origin(
+                self.point,
+                precision::f32_spawn_error(self.point, self.error),
+                self.outward_normal,
+                direction,
+            ),
         }
     }
 }
@@ -97,6 +108,23 @@ impl Shape {
             }
             (Self::Polygon(p), Kernels::Naive) => {
                 intersect_polygon_naive(ray, p, NAIVE_T_MIN, t_max)
+                    .map(|t| ShapeHit { t, fan: None })
+            }
+            (Self::Sphere(s), Kernels::RobustF32) => {
+                precision::intersect_sphere_f32(ray, s, t_max).map(|t| ShapeHit { t, fan: None })
+            }
+            (Self::Sphere(s), Kernels::NaiveF32) => {
+                precision::intersect_sphere_naive_f32(ray, s, NAIVE_T_MIN, t_max)
+                    .map(|t| ShapeHit { t, fan: None })
+            }
+            (Self::Polygon(p), Kernels::RobustF32) => {
+                precision::intersect_polygon_f32(ray, p, t_max).map(|h| ShapeHit {
+                    t: h.t,
+                    fan: Some((h.fan, h.barycentric)),
+                })
+            }
+            (Self::Polygon(p), Kernels::NaiveF32) => {
+                precision::intersect_polygon_naive_f32(ray, p, NAIVE_T_MIN, t_max)
                     .map(|t| ShapeHit { t, fan: None })
             }
         }
@@ -126,6 +154,25 @@ impl Shape {
             (Self::Sphere(s), Kernels::Naive) => {
                 if let Some((t0, t1)) = sphere::sphere_roots_naive(ray, s) {
                     for t in [t0, t1] {
+                        if t > NAIVE_T_MIN && t < t_max {
+                            crossing(t);
+                        }
+                    }
+                }
+            }
+            (Self::Sphere(s), Kernels::RobustF32) => {
+                if let Some((t0, t1)) = precision::sphere_roots_f32(ray, s) {
+                    let t_min = precision::sphere_t_min_f32(ray, s);
+                    for t in [t0, t1] {
+                        if t > t_min && f64::from(t) < t_max {
+                            crossing(f64::from(t));
+                        }
+                    }
+                }
+            }
+            (Self::Sphere(s), Kernels::NaiveF32) => {
+                if let Some((t0, t1)) = precision::sphere_roots_naive_f32(ray, s) {
+                    for t in [f64::from(t0), f64::from(t1)] {
                         if t > NAIVE_T_MIN && t < t_max {
                             crossing(t);
                         }
