@@ -30,6 +30,7 @@
 
 pub mod camera;
 pub mod cli;
+pub mod cost;
 pub mod effects;
 pub mod error;
 pub mod geometry;

@@ -1,6 +1,7 @@
 //! The command line. One file per subcommand; parsing and printing only, the work is
 //! done by the library.
 
+mod cost;
 mod render;
 mod trace;
 
@@ -41,6 +42,12 @@ pub enum Command {
     ///
     /// Example: whitted trace scenes/glass-cube.json --pixel 160,120 --json tree.json
     Trace(trace::TraceArgs),
+    /// Measure what accuracy costs in time: sweep max_depth, min_weight, samples, kernels
+    /// and precision against a reference; print a table, write cost.json, cost.csv, an SVG
+    /// plot of error against time and heat maps of where the error is.
+    ///
+    /// Example: whitted cost scenes/whitted-1980.json --quick --out .
+    Cost(cost::CostArgs),
 }
 
 /// Options that change how a scene is traced, shared by every subcommand.
@@ -219,5 +226,6 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render(args) => render::run(&args),
         Command::Trace(args) => trace::run(&args),
+        Command::Cost(args) => cost::run(&args),
     }
 }

@@ -1,0 +1,82 @@
+//! `whitted cost`: what accuracy costs in time (the work is in [`crate::cost`]).
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::SceneArgs;
+use crate::cost::{self, CostOptions, Settings};
+use crate::error::{Error, Result};
+use crate::sampling::Sampling;
+
+/// `whitted cost`.
+#[derive(Debug, Args)]
+pub struct CostArgs {
+    /// Scene and tracing options: the scene's own settings, from which each axis is swept.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The folder for cost.json, cost.csv, cost.svg and the heat maps (must exist).
+    #[arg(long, default_value = ".")]
+    pub out: PathBuf,
+    /// Timed runs per setting; the table shows their median (default 5, or 3 with --quick).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub repeat: Option<u32>,
+    /// A smaller, faster sweep: fewer settings, the image at most 160 pixels wide.
+    #[arg(long)]
+    pub quick: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Runs `whitted cost`.
+///
+/// # Errors
+/// Bad scenes, a missing output folder, outputs that cannot be written.
+pub fn run(args: &CostArgs) -> Result<()> {
+    if !args.out.is_dir() {
+        return Err(Error::Write {
+            path: args.out.clone(),
+            message: "the output folder does not exist (create it first)".into(),
+        });
+    }
+    if args.threads == Some(0) {
+        return Err(Error::Usage("--threads must be at least 1".into()));
+    }
+    let mut scene = args.scene.load()?;
+    let size = if args.quick {
+        cost::quick_size(scene.camera.width, scene.camera.height)
+    } else {
+        (scene.camera.width, scene.camera.height)
+    };
+    scene = scene.with_size(size.0, size.1);
+    let tracer = args.scene.tracer(&scene);
+    let base = Settings {
+        max_depth: scene.max_depth,
+        min_weight: scene.min_weight,
+        sampling: tracer.sampling,
+        kernels: tracer.kernels,
+    };
+    let adaptive = Sampling::Adaptive {
+        threshold: args.scene.aa_threshold,
+        depth: args.scene.aa_depth,
+    };
+    let load = || args.scene.load().map(|s| s.with_size(size.0, size.1));
+    let options = CostOptions {
+        repeat: args
+            .repeat
+            .map_or(if args.quick { 3 } else { 5 }, |r| r as usize),
+        quick: args.quick,
+        threads: args.threads,
+        progress: true,
+    };
+    let run = cost::run_cost(&scene, base, adaptive, &load, options)?;
+    cost::write_outputs(&args.out, &run)?;
+    print!("{}", cost::table_text(&run.report));
+    println!(
+        "wrote cost.json, cost.csv, cost.svg and {} heat maps to {}",
+        run.report.heat_maps.len(),
+        args.out.display()
+    );
+    Ok(())
+}
