@@ -187,7 +187,9 @@ fn refine(
         corner(i, j + size),
         corner(i + size, j + size),
     ];
-    if size == 1 || !(corner_spread(colors) > threshold) {
+    // A NaN threshold compares false: no split.
+    let differ = corner_spread(colors) > threshold;
+    if size == 1 || !differ {
         return (colors[0] + colors[1] + colors[2] + colors[3]) * 0.25;
     }
     let half = size / 2;

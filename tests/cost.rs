@@ -310,3 +310,43 @@ fn a_missing_folder_or_a_bad_scene_is_an_error_that_writes_nothing() {
     assert_eq!(left.len(), 1, "only the bad scene itself");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_lesson_heat_maps_are_what_the_lesson_command_makes_today() {
+    // lessons/11-accuracy-and-cost.md shows `whitted cost scenes/whitted-1980.json --quick`;
+    // its heat maps are committed under lessons/images/. They do not depend on timing.
+    let path = root().join("scenes/whitted-1980.json");
+    let loaded = scene::load(&path).unwrap();
+    let (w, h) = cost::quick_size(loaded.camera.width, loaded.camera.height);
+    let scene = loaded.with_size(w, h);
+    let base = Settings {
+        max_depth: scene.max_depth,
+        min_weight: scene.min_weight,
+        sampling: Sampling::Grid(1),
+        kernels: Kernels::Robust,
+    };
+    let adaptive = Sampling::Adaptive {
+        threshold: whitted::sampling::DEFAULT_ADAPTIVE_THRESHOLD,
+        depth: whitted::sampling::DEFAULT_ADAPTIVE_DEPTH,
+    };
+    let load = || Ok(scene.clone());
+    let options = CostOptions {
+        repeat: 1,
+        quick: true,
+        threads: None,
+        progress: false,
+    };
+    let run = cost::run_cost(&scene, base, adaptive, &load, options).unwrap();
+    for (map, picture) in run.report.heat_maps.iter().zip(&run.heat_maps) {
+        let committed = root().join(format!("lessons/images/cost-{}", map.file));
+        let committed = image::open(&committed)
+            .unwrap_or_else(|e| panic!("{}: {e}", committed.display()))
+            .to_rgb8();
+        let fresh = whitted::output::png::to_rgb8(picture, false);
+        assert!(
+            committed.as_raw() == &fresh,
+            "lessons/images/cost-{} is stale: re-run the lesson's command and copy it",
+            map.file
+        );
+    }
+}

@@ -205,7 +205,7 @@ pub fn intersect_triangle_f32(
     let max_e = Vec3f::new(e0, e1, e2).abs().max_element();
     let delta_t =
         3.0 * (gamma_f32(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv_det.abs();
-    if !(t > delta_t) {
+    if t.is_nan() || t <= delta_t {
         return None;
     }
     Some((
