@@ -526,28 +526,35 @@ fn sweep_in_pool(
         threads: None,
         progress: false,
     };
-    let own = {
-        let traced = with_settings(scene, &base);
-        render::<NoRecorder>(&tracer(&traced, &base), plain)?.0
-    };
 
     let steps = 3 + settings.len() as u64 * (repeat as u64 + 1);
     let bar = (options.progress && std::io::stderr().is_terminal()).then(|| {
         let bar = indicatif::ProgressBar::new(steps);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} renders {elapsed_precise} (eta {eta}) {msg}",
+                "{bar:30} {pos}/{len} renders, eta {eta}: {msg}",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         bar
     });
-    let step = |message: String| {
+    let begin = |message: String| {
         if let Some(bar) = &bar {
             bar.set_message(message);
+        }
+    };
+    let done = || {
+        if let Some(bar) = &bar {
             bar.inc(1);
         }
     };
+
+    begin("the scene's own settings".to_string());
+    let own = {
+        let traced = with_settings(scene, &base);
+        render::<NoRecorder>(&tracer(&traced, &base), plain)?.0
+    };
+    done();
 
     // The references: traced once each, with ray counting on.
     let mut references = Vec::new();
@@ -557,6 +564,7 @@ fn sweep_in_pool(
         ("samples axis", best),
         ("other axes (the scene's sampling)", best_at_base),
     ] {
+        begin(format!("reference for the {role}"));
         let traced = with_settings(scene, &settings);
         let started = Instant::now();
         let (image, stats) = render::<Stats>(&tracer(&traced, &settings), plain)?;
@@ -567,15 +575,16 @@ fn sweep_in_pool(
             rays: stats.rays,
         });
         images.push(image);
-        step(format!("reference for the {role}"));
+        done();
     }
 
     let mut measurements = Vec::new();
     for setting in settings {
         let settings = setting.settings;
+        begin(format!("{} {}", setting.axis.name(), setting.label));
         let traced = with_settings(scene, &settings);
         let (image, stats) = render::<Stats>(&tracer(&traced, &settings), plain)?;
-        step(format!("{} {}", setting.axis.name(), setting.label));
+        done();
         let (mut trace_times, mut whole_times) = (Vec::new(), Vec::new());
         for _ in 0..repeat {
             let started = Instant::now();
@@ -588,7 +597,7 @@ fn sweep_in_pool(
             std::hint::black_box(png);
             whole_times.push(started.elapsed().as_secs_f64());
             trace_times.push(render_s);
-            step(format!("{} {}", setting.axis.name(), setting.label));
+            done();
         }
         let reference = if setting.axis == Axis::Samples {
             &images[0]

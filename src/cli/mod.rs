@@ -80,7 +80,7 @@ pub struct SceneArgs {
     pub kernels: Kernels,
     /// Antialiasing: grid (the --samples N×N grid) or adaptive (Whitted's: trace the
     /// pixel's corners, split squares whose corners differ by more than --aa-threshold,
-    /// down to --aa-depth).
+    /// down to --aa-depth; --samples is then not used).
     #[arg(long, value_enum, default_value_t = Antialiasing::Grid)]
     pub aa: Antialiasing,
     /// Adaptive antialiasing: split a square when its corner colours differ by more than
