@@ -1006,7 +1006,7 @@ pub fn plot_svg(report: &CostReport) -> Result<String> {
             chart
                 .draw_series(LineSeries::new(
                     [(0.0, ONE_STEP), (x_max, ONE_STEP)],
-                    ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
+                    ShapeStyle::from(&RGBColor(0, 150, 60)).stroke_width(2),
                 ))
                 .map_err(|e| fail(e.to_string()))?;
             let front: Vec<(f64, f64)> = pareto_front(&points)
@@ -1045,7 +1045,7 @@ pub fn plot_svg(report: &CostReport) -> Result<String> {
                 "Red points and line: the Pareto front (no other setting is",
                 "both faster and closer to the reference); blue: dominated.",
                 "Ringed: the cheapest setting within 1/255 (at most 1% of the",
-                "pixels off by more than 1/255). Grey line: RMSE = 1/255.",
+                "pixels off by more than 1/255). Green line: RMSE = 1/255.",
                 "An RMSE below 1e-7 (or 0, identical) is drawn at 1e-7.",
             ]
             .iter()
