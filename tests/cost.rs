@@ -169,6 +169,18 @@ fn the_report_agrees_with_independent_renders() {
         .all(|w| w[0].rays.total() <= w[1].rays.total()));
     assert!(depth[0].error.rmse > depth[depth.len() - 1].error.rmse);
     assert_eq!(run.heat_maps.len(), 5);
+    // f32 kernels really run (the picture changes) and stay within single precision here.
+    let f32_row = report
+        .settings
+        .iter()
+        .find(|m| m.setting.axis == Axis::Precision && m.setting.label == "f32")
+        .unwrap();
+    assert_eq!(f32_row.setting.settings.kernels, Kernels::RobustF32);
+    assert!(
+        f32_row.own_max_difference > 0.0 && f32_row.own_max_difference < 1e-3,
+        "{}",
+        f32_row.own_max_difference
+    );
 }
 
 #[test]
