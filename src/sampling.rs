@@ -30,10 +30,10 @@ pub enum Sampling {
 /// Which antialiasing `--aa` asks for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Antialiasing {
-    /// The regular `--samples N` grid.
+    /// The regular N×N grid of --samples N.
     #[default]
     Grid,
-    /// Whitted's adaptive subdivision (`--aa-threshold`, `--aa-depth`).
+    /// Whitted's adaptive subdivision (see --aa-threshold and --aa-depth).
     Adaptive,
 }
 

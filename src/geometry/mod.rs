@@ -29,9 +29,9 @@ pub enum Kernels {
     /// The lecture's formulas as printed, with a fixed epsilon (t > 1e-4) to keep
     /// secondary rays from re-hitting the surface they start on.
     Naive,
-    /// The robust tests computed in single precision (`f32`), see [`precision`].
+    /// The robust tests computed in single precision, f32 (src/geometry/precision.rs).
     RobustF32,
-    /// The lecture's formulas computed in single precision (`f32`), see [`precision`].
+    /// The lecture's formulas computed in single precision, f32 (src/geometry/precision.rs).
     NaiveF32,
 }
 
