@@ -1253,8 +1253,9 @@ fn check_f1(kernels: Kernels, effort: Effort) -> Tally {
         let tangent = rng.perpendicular(n);
         let d = (theta.sin() * tangent - theta.cos() * n).normalize();
         let t = match kernels {
-            Kernels::Robust => refract(d, n, eta_r),
-            Kernels::Naive => refract_naive(d, n, eta_r),
+            // Refraction is computed in f64 whatever the intersection precision.
+            Kernels::Robust | Kernels::RobustF32 => refract(d, n, eta_r),
+            Kernels::Naive | Kernels::NaiveF32 => refract_naive(d, n, eta_r),
         };
         let exact_tir = radicand_oracle(d, n, eta_r) < 0.0;
         let ok = match t {
@@ -1287,8 +1288,9 @@ fn check_f1(kernels: Kernels, effort: Effort) -> Tally {
         let n = rng.unit_vector();
         let d = (theta.sin() * rng.perpendicular(n) - theta.cos() * n).normalize();
         let t = match kernels {
-            Kernels::Robust => refract(d, n, eta_r),
-            Kernels::Naive => refract_naive(d, n, eta_r),
+            // Refraction is computed in f64 whatever the intersection precision.
+            Kernels::Robust | Kernels::RobustF32 => refract(d, n, eta_r),
+            Kernels::Naive | Kernels::NaiveF32 => refract_naive(d, n, eta_r),
         };
         tally.record(
             t.is_none_or(|t| crate::math::is_finite3(t) && (t.length() - 1.0).abs() <= 4.0 * U),
