@@ -3,18 +3,57 @@
 //! `main` prints an error once, as `error: ...`, and exits with [`Error::exit_code`]:
 //! 1 for bad input (a scene, a texture, an output that cannot be written), 2 for bad
 //! usage of the command line (a pixel outside the image, an unknown option value).
+//!
+//! A problem inside a scene file is shown as rustc shows one in a source file: the file,
+//! line and column, what is wrong, then the offending line with a caret under the value.
 
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-/// One problem found in a scene: where (a JSON path such as `objects[3].sphere.radius`)
-/// and what.
+/// One problem found in a scene: where (a JSON path such as `objects[3].sphere.radius`,
+/// and the line and column of its value in the file) and what.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Problem {
     /// JSON path of the offending value.
     pub json_path: String,
     /// What is wrong and what was expected.
     pub message: String,
+    /// 1-based line of the offending value in the file (0 when unknown).
+    pub line: usize,
+    /// 1-based column, in characters (0 when unknown).
+    pub column: usize,
+    /// The offending line of the file with a caret under the value (empty when unknown).
+    pub snippet: String,
+}
+
+impl Problem {
+    /// A problem at `json_path`, not yet located in the file.
+    #[must_use]
+    pub fn new(json_path: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            json_path: json_path.into(),
+            message: message.into(),
+            line: 0,
+            column: 0,
+            snippet: String::new(),
+        }
+    }
+
+    /// The problem as printed for `file`: `file:line:column: path: message`, then the
+    /// offending line of the file with a caret under the value.
+    #[must_use]
+    pub fn located_in(&self, file: &Path) -> String {
+        let mut text = if self.line > 0 {
+            format!("{}:{}:{}: {self}", file.display(), self.line, self.column)
+        } else {
+            format!("{}: {self}", file.display())
+        };
+        if !self.snippet.is_empty() {
+            text.push('\n');
+            text.push_str(&self.snippet);
+        }
+        text
+    }
 }
 
 impl fmt::Display for Problem {
@@ -36,33 +75,37 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The scene is not valid JSON.
-    #[error("{}:{line}:{column}: {message}", path.display())]
+    #[error("{}:{line}:{column}: {message}{}", path.display(), on_new_line(snippet))]
     Syntax {
         /// The scene file.
         path: PathBuf,
         /// 1-based line.
         line: usize,
-        /// 1-based column.
+        /// 1-based column, in characters.
         column: usize,
         /// What the parser expected.
         message: String,
+        /// The offending line with a caret under the column (may be empty).
+        snippet: String,
     },
     /// The JSON does not have the shape of a scene.
-    #[error("{}:{line}:{column}: {json_path}: {message}", path.display())]
+    #[error("{}:{line}:{column}: {json_path}: {message}{}", path.display(), on_new_line(snippet))]
     Schema {
         /// The scene file.
         path: PathBuf,
         /// 1-based line.
         line: usize,
-        /// 1-based column.
+        /// 1-based column, in characters.
         column: usize,
         /// JSON path of the offending value.
         json_path: String,
         /// What was found and what was expected.
         message: String,
+        /// The offending line with a caret under the value (may be empty).
+        snippet: String,
     },
     /// The scene parsed but makes no sense; every problem found is listed.
-    #[error("{}: {}", path.display(), problems_text(problems))]
+    #[error("{}", problems_text(path, problems))]
     Invalid {
         /// The scene file.
         path: PathBuf,
@@ -82,12 +125,25 @@ pub enum Error {
     Usage(String),
 }
 
-fn problems_text(problems: &[Problem]) -> String {
+fn on_new_line(snippet: &str) -> String {
+    if snippet.is_empty() {
+        String::new()
+    } else {
+        format!("\n{snippet}")
+    }
+}
+
+fn problems_text(path: &Path, problems: &[Problem]) -> String {
     match problems {
-        [one] => one.to_string(),
+        [one] => one.located_in(path),
         many => {
-            let lines: Vec<String> = many.iter().map(|p| format!("  {p}")).collect();
-            format!("{} problems:\n{}", many.len(), lines.join("\n"))
+            let all: Vec<String> = many.iter().map(|p| p.located_in(path)).collect();
+            format!(
+                "{}: {} problems\n{}",
+                path.display(),
+                many.len(),
+                all.join("\n")
+            )
         }
     }
 }
@@ -105,3 +161,101 @@ impl Error {
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The candidate closest to `word` by edit distance, if it is close enough to be a likely
+/// typo (at most a third of the word's length, and at least one, edits away).
+#[must_use]
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (strsim::damerau_levenshtein(word, c), c))
+        .filter(|&(d, _)| d <= limit)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c)
+}
+
+/// The widest part of a line a snippet shows, in characters.
+const SNIPPET_WIDTH: usize = 100;
+
+/// The `line` of `text` (1-based) with a caret of `length` characters under `column`
+/// (1-based, in characters), drawn as rustc draws it:
+///
+/// ```text
+///   |
+/// 4 |     {"sphere": {"center": [0, 0, 0], "radius": -1}, "material": "red"}
+///   |                                                ^^
+/// ```
+///
+/// A long line is cut to a window around the column; tabs are shown as spaces. Returns an
+/// empty string when the line does not exist.
+#[must_use]
+pub fn snippet(text: &str, line: usize, column: usize, length: usize) -> String {
+    let Some(source) = text.lines().nth(line.wrapping_sub(1)) else {
+        return String::new();
+    };
+    let chars: Vec<char> = source
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let column = column.clamp(1, chars.len() + 1) - 1;
+    let length = length.clamp(1, (chars.len().saturating_sub(column)).max(1));
+    let start = if chars.len() <= SNIPPET_WIDTH {
+        0
+    } else {
+        column.saturating_sub(SNIPPET_WIDTH / 2)
+    };
+    let end = (start + SNIPPET_WIDTH).min(chars.len());
+    let mut shown: String = chars[start..end].iter().collect();
+    let mut caret_at = column - start;
+    if start > 0 {
+        shown.insert_str(0, "...");
+        caret_at += 3;
+    }
+    if end < chars.len() {
+        shown.push_str("...");
+    }
+    let length = length.min(SNIPPET_WIDTH);
+    let gutter = " ".repeat(line.to_string().len());
+    format!(
+        "{gutter} |\n{line} | {}\n{gutter} | {}{}",
+        shown.trim_end(),
+        " ".repeat(caret_at),
+        "^".repeat(length)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_finds_typos_and_ignores_strangers() {
+        let fields = ["center", "radius"];
+        assert_eq!(closest("radus", fields), Some("radius"));
+        assert_eq!(closest("cetner", fields), Some("center"));
+        assert_eq!(closest("colour", fields), None);
+        assert_eq!(closest("x", ["y"]), Some("y"));
+    }
+
+    #[test]
+    fn snippet_puts_the_caret_under_the_column() {
+        let text = "{\n  \"radius\": -1\n}";
+        assert_eq!(
+            snippet(text, 2, 13, 2),
+            "  |\n2 |   \"radius\": -1\n  |             ^^"
+        );
+        assert_eq!(snippet(text, 9, 1, 1), "");
+    }
+
+    #[test]
+    fn snippet_cuts_long_lines_around_the_column() {
+        let text = format!("{}é!{}", "a".repeat(300), "b".repeat(300));
+        let shown = snippet(&text, 1, 302, 1);
+        let lines: Vec<&str> = shown.lines().collect();
+        assert!(lines[1].starts_with("1 | ...a"), "{shown}");
+        assert!(lines[1].ends_with("b..."), "{shown}");
+        let caret = lines[2].chars().position(|c| c == '^').unwrap();
+        assert_eq!(lines[1].chars().nth(caret), Some('!'));
+    }
+}

@@ -12,7 +12,7 @@ use crate::effects::{Effect, Effects};
 use crate::error::{Error, Result};
 use crate::geometry::Kernels;
 use crate::sampling::Sampling;
-use crate::scene::{self, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS};
+use crate::scene::{self, LoadOptions, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS};
 use crate::tracer::Tracer;
 
 /// An educational Whitted ray tracer with a ray-tree debugger.
@@ -21,12 +21,27 @@ use crate::tracer::Tracer;
 /// shows every ray one pixel spawned: viewing, shadow, reflection and refraction rays,
 /// where each hit, what it brought back and why each branch stopped.
 #[derive(Debug, Parser)]
-#[command(name = "whitted", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "whitted",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = EXIT_CODES
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
 }
+
+/// The exit codes, as `--help` lists them.
+pub const EXIT_CODES: &str = "Exit codes:
+  0  success (warnings, printed as `warning: ...`, do not stop a run)
+  1  bad input: a scene that does not load (printed with its file, line and column),
+     a texture that does not decode, an output that cannot be written
+  2  bad usage: an unknown option or value, a pixel outside the image, an image over
+     the --max-pixels limit";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
@@ -69,8 +84,8 @@ pub struct SceneArgs {
     /// fixed epsilon, to see what goes wrong).
     #[arg(long, value_enum, default_value_t = Kernels::Robust)]
     pub kernels: Kernels,
-    /// Allow images larger than the default limit of 4096×4096 pixels.
-    #[arg(long)]
+    /// The largest image allowed, in pixels (width × height); default 4096×4096 = 16777216.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_pixels: Option<u64>,
 }
 
@@ -110,6 +125,18 @@ fn parse_weight(text: &str) -> std::result::Result<f64, String> {
     }
 }
 
+/// The most worker threads `--threads` accepts.
+pub const MAX_THREADS: usize = 1024;
+
+pub(crate) fn parse_threads(text: &str) -> std::result::Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "\"{text}\" is not a thread count; expected a whole number from 1 to {MAX_THREADS}"
+        )),
+    }
+}
+
 fn parse_effects(text: &str) -> std::result::Result<Effects, String> {
     if text.trim() == "none" {
         return Ok(Effects::NONE);
@@ -117,28 +144,50 @@ fn parse_effects(text: &str) -> std::result::Result<Effects, String> {
     text.split(',')
         .map(|name| {
             let name = name.trim();
-            Effect::ALL.into_iter().find(|e| e.name() == name).ok_or_else(|| {
-                format!("unknown effect \"{name}\"; expected shadows, reflection, refraction, textures or none")
-            })
+            Effect::ALL
+                .into_iter()
+                .find(|e| e.name() == name)
+                .ok_or_else(|| {
+                    let names = Effect::ALL.map(Effect::name);
+                    let expected = "expected shadows, reflection, refraction, textures or none";
+                    match crate::error::closest(name, names.into_iter().chain(["none"])) {
+                        Some(best) => {
+                            format!(
+                                "unknown effect \"{name}\", did you mean \"{best}\"? ({expected})"
+                            )
+                        }
+                        None => format!("unknown effect \"{name}\"; {expected}"),
+                    }
+                })
         })
         .collect()
 }
 
 impl SceneArgs {
-    /// Loads the scene and applies the command line's overrides.
+    /// Loads the scene, prints its warnings on stderr (`warning: ...`) and applies the
+    /// command line's overrides.
     ///
     /// # Errors
-    /// Scene errors from [`scene::load`]; [`Error::Usage`] for an image over the size limit.
+    /// Scene errors from [`scene::load_with`]; [`Error::Usage`] for an image size given on
+    /// the command line that is zero or over the size limit.
     pub fn load(&self) -> Result<Scene> {
-        let mut scene = scene::load(&self.scene)?;
+        let limit = self.max_pixels.unwrap_or(MAX_PIXELS);
+        let options = LoadOptions {
+            max_pixels: limit,
+            width: self.width,
+            height: self.height,
+        };
+        let mut scene = scene::load_with(&self.scene, &options)?;
+        for warning in &scene.warnings {
+            eprintln!("warning: {}", warning.located_in(&self.scene));
+        }
         let width = self.width.unwrap_or(scene.camera.width);
         let height = self.height.unwrap_or(scene.camera.height);
         if width == 0 || height == 0 {
             return Err(Error::Usage(format!(
-                "the image must be at least 1×1 pixels, not {width}×{height}"
+                "--width and --height must be at least 1, not {width}×{height}"
             )));
         }
-        let limit = self.max_pixels.unwrap_or(MAX_PIXELS);
         if u64::from(width) * u64::from(height) > limit {
             return Err(Error::Usage(format!(
                 "{width}×{height} is {} pixels, over the limit of {limit}; pass --max-pixels to allow it",
@@ -174,8 +223,8 @@ pub(crate) fn check_pixel(scene: &Scene, (x, y): (u32, u32)) -> Result<()> {
     if x >= w || y >= h {
         return Err(Error::Usage(format!(
             "pixel {x},{y} is outside the {w}×{h} image; x must be 0..={} and y 0..={}",
-            w - 1,
-            h - 1
+            w.saturating_sub(1),
+            h.saturating_sub(1)
         )));
     }
     Ok(())

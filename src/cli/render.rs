@@ -25,7 +25,7 @@ pub struct RenderArgs {
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Worker threads (default: all cores). The image is the same for any count.
-    #[arg(long)]
+    #[arg(long, value_parser = super::parse_threads)]
     pub threads: Option<usize>,
     /// Print render statistics: rays by kind, intersection tests, terminations, effects.
     #[arg(long)]

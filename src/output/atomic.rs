@@ -26,10 +26,35 @@ pub fn check_writable(path: &Path) -> Result<()> {
         return fail("it is a folder");
     }
     let parent = folder_of(path);
-    if !parent.is_dir() {
-        return fail(&format!("the folder {} does not exist", parent.display()));
+    if parent.exists() && !parent.is_dir() {
+        return fail(&format!("{} is a file, not a folder", parent.display()));
     }
-    Ok(())
+    if !parent.is_dir() {
+        return fail(&format!(
+            "the folder {} does not exist; create it first",
+            parent.display()
+        ));
+    }
+    // The only sure test that the folder takes new files is to make one.
+    let probe = temporary_for(path, "probe");
+    match fs::File::create(&probe) {
+        Ok(_) => {
+            let _ = fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => fail(&format!(
+            "the folder {} does not take new files: {e}",
+            parent.display()
+        )),
+    }
+}
+
+/// A hidden file next to `path`, unique to this process: `.NAME.PID.KIND`.
+fn temporary_for(path: &Path, kind: &str) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    folder_of(path).join(format!(".{name}.{}.{kind}", std::process::id()))
 }
 
 fn folder_of(path: &Path) -> PathBuf {
@@ -46,10 +71,7 @@ fn folder_of(path: &Path) -> PathBuf {
 /// temporary file is removed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     check_writable(path)?;
-    let name = path
-        .file_name()
-        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
-    let temporary = folder_of(path).join(format!(".{name}.{}.tmp", std::process::id()));
+    let temporary = temporary_for(path, "tmp");
     let result = (|| -> std::io::Result<()> {
         let mut file = fs::File::create(&temporary)?;
         file.write_all(bytes)?;
@@ -89,5 +111,33 @@ mod tests {
             Err(Error::Write { .. })
         ));
         assert!(!target.exists());
+    }
+
+    #[test]
+    fn a_file_in_place_of_the_folder_is_named() {
+        let dir = std::env::temp_dir().join(format!("whitted-atomic-file-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("plain");
+        fs::write(&file, b"x").unwrap();
+        match check_writable(&file.join("x.png")) {
+            Err(Error::Write { message, .. }) => {
+                assert!(
+                    message.ends_with("plain is a file, not a folder"),
+                    "{message}"
+                );
+            }
+            other => panic!("expected a write error, got {other:?}"),
+        }
+        assert!(
+            check_writable(&dir).is_err(),
+            "a folder is not a file to write"
+        );
+        check_writable(&dir.join("new.png")).unwrap();
+        assert_eq!(
+            fs::read_dir(&dir).unwrap().count(),
+            1,
+            "the probe is removed"
+        );
+        fs::remove_dir_all(&dir).unwrap();
     }
 }

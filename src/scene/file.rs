@@ -6,11 +6,12 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::spans::{self, Spans};
 use super::{Object, Scene};
 use crate::camera::Camera;
 use crate::effects::{Effect, EffectPlan, Effects};
 use crate::error::{Error, Problem, Result};
-use crate::geometry::{Polygon, Shape, Sphere};
+use crate::geometry::{Polygon, PolygonError, Shape, Sphere};
 use crate::light::PointLight;
 use crate::material::Material;
 use crate::math::{Color, Vec2, Vec3};
@@ -144,6 +145,27 @@ struct PolygonFile {
     uv: Option<Vec<[f64; 2]>>,
 }
 
+/// Limits and overrides applied while a scene is checked.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// The largest image allowed, in pixels (width × height); [`MAX_PIXELS`] by default.
+    pub max_pixels: u64,
+    /// An image width that replaces the file's `camera.width` (the caller checks it).
+    pub width: Option<u32>,
+    /// An image height that replaces the file's `camera.height` (the caller checks it).
+    pub height: Option<u32>,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self {
+            max_pixels: MAX_PIXELS,
+            width: None,
+            height: None,
+        }
+    }
+}
+
 /// Reads and checks the scene file at `path`.
 ///
 /// # Errors
@@ -151,17 +173,37 @@ struct PolygonFile {
 /// [`Error::Schema`] for JSON that is not a scene (with the JSON path), and
 /// [`Error::Invalid`] listing every semantic problem found.
 pub fn load(path: &Path) -> Result<Scene> {
-    if path.is_dir() {
-        return Err(Error::Read {
-            path: path.to_path_buf(),
-            source: std::io::Error::other("it is a folder, not a scene file"),
-        });
-    }
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+    load_with(path, &LoadOptions::default())
+}
+
+/// [`load`] with other limits or an image size that replaces the file's.
+///
+/// # Errors
+/// As [`load`].
+pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Scene> {
+    let read_error = |source| Error::Read {
         path: path.to_path_buf(),
         source,
+    };
+    if path.is_dir() {
+        return Err(read_error(std::io::Error::other(
+            "it is a folder, not a scene file",
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(read_error)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let lossy = String::from_utf8_lossy(e.as_bytes());
+        let (line, column) = spans::line_column(&lossy, offset);
+        Error::Syntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            message: "the file is not UTF-8 text; save it as UTF-8".into(),
+            snippet: crate::error::snippet(&lossy, line, column, 1),
+        }
     })?;
-    parse(&text, path)
+    parse_with(&text, path, options)
 }
 
 /// Parses and checks scene JSON; `path` names the file in errors and anchors relative
@@ -170,41 +212,142 @@ pub fn load(path: &Path) -> Result<Scene> {
 /// # Errors
 /// As [`load`].
 pub fn parse(text: &str, path: &Path) -> Result<Scene> {
+    parse_with(text, path, &LoadOptions::default())
+}
+
+/// [`parse`] with other limits or an image size that replaces the file's.
+///
+/// # Errors
+/// As [`load`].
+pub fn parse_with(text: &str, path: &Path, options: &LoadOptions) -> Result<Scene> {
     let mut deserializer = serde_json::Deserializer::from_str(text);
     let file: SceneFile = match serde_path_to_error::deserialize(&mut deserializer) {
         Ok(file) => file,
         Err(err) => {
             let json_path = err.path().to_string();
-            let inner = err.into_inner();
-            let (line, column) = (inner.line(), inner.column());
-            let message = strip_position(&inner.to_string());
-            return Err(if inner.is_syntax() || inner.is_eof() || json_path == "." {
-                Error::Syntax {
-                    path: path.to_path_buf(),
-                    line,
-                    column,
-                    message,
-                }
-            } else {
-                Error::Schema {
-                    path: path.to_path_buf(),
-                    line,
-                    column,
-                    json_path,
-                    message,
-                }
-            });
+            return Err(describe(&err.into_inner(), json_path, text, path));
         }
     };
     if let Err(err) = deserializer.end() {
-        return Err(Error::Syntax {
-            path: path.to_path_buf(),
-            line: err.line(),
-            column: err.column(),
-            message: strip_position(&err.to_string()),
-        });
+        return Err(describe(&err, ".".into(), text, path));
     }
-    build(file, path)
+    let spans = Spans::scan(text);
+    build(file, path, options)
+        .map_err(|problems| Error::Invalid {
+            path: path.to_path_buf(),
+            problems: locate(problems, text, &spans),
+        })
+        .map(|mut scene| {
+            scene.warnings = locate(std::mem::take(&mut scene.warnings), text, &spans);
+            scene
+        })
+}
+
+/// Gives each problem the line, column and snippet of the value its JSON path names, and
+/// sorts them in file order.
+fn locate(mut problems: Vec<Problem>, text: &str, spans: &Spans) -> Vec<Problem> {
+    for problem in &mut problems {
+        if let Some(span) = spans.find(&problem.json_path) {
+            let (line, column) = spans::line_column(text, span.value.start);
+            problem.line = line;
+            problem.column = column;
+            problem.snippet =
+                crate::error::snippet(text, line, column, char_len(text, &span.value));
+        }
+    }
+    problems.sort_by_key(|p| (p.line == 0, p.line, p.column));
+    problems
+}
+
+/// Length in characters of a byte range of `text` (0 if it is not a valid range).
+fn char_len(text: &str, range: &std::ops::Range<usize>) -> usize {
+    text.get(range.clone()).map_or(0, |s| s.chars().count())
+}
+
+/// Turns a parser error into a located [`Error::Syntax`] or [`Error::Schema`].
+fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path) -> Error {
+    let raw = strip_position(&err.to_string());
+    let parser_offset = spans::offset_of(text, err.line(), err.column());
+    let syntax = err.is_syntax() || err.is_eof();
+    if json_path == "." || (syntax && raw != "number out of range") {
+        let (line, column) = spans::line_column(text, parser_offset);
+        let message = if err.is_eof() {
+            format!("{raw}: the file ends before the JSON is complete (a missing `}}` or `]`?)")
+        } else {
+            raw
+        };
+        return Error::Syntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            message,
+            snippet: crate::error::snippet(text, line, column, 1),
+        };
+    }
+    let spans = Spans::scan(text);
+    let span = spans.find(&json_path);
+    let (offset, length, message) = if raw == "number out of range" {
+        let value = spans.get(&json_path).map(|s| s.value.clone());
+        let number = value
+            .as_ref()
+            .and_then(|v| text.get(v.clone()))
+            .unwrap_or("the number");
+        (
+            value.as_ref().map_or(parser_offset, |v| v.start),
+            value.as_ref().map_or(1, |v| char_len(text, v)),
+            format!("{number} is out of range: every number must be finite (at most about 1.8e308 in size)"),
+        )
+    } else if raw.starts_with("unknown field") || raw.starts_with("unknown variant") {
+        let at = spans
+            .get(&json_path)
+            .and_then(|s| s.key.clone())
+            .or_else(|| span.map(|s| s.value.clone()));
+        (
+            at.as_ref().map_or(parser_offset, |r| r.start),
+            at.as_ref().map_or(1, |r| char_len(text, r)),
+            suggest(&raw),
+        )
+    } else if raw.starts_with("missing field") {
+        (span.map_or(parser_offset, |s| s.value.start), 1, raw)
+    } else {
+        (
+            span.map_or(parser_offset, |s| s.value.start),
+            span.map_or(1, |s| char_len(text, &s.value)),
+            plain_types(&raw),
+        )
+    };
+    let (line, column) = spans::line_column(text, offset);
+    Error::Schema {
+        path: path.to_path_buf(),
+        line,
+        column,
+        json_path,
+        message,
+        snippet: crate::error::snippet(text, line, column, length),
+    }
+}
+
+/// "unknown field `radus`, expected `center` or `radius`" becomes "unknown field `radus`,
+/// did you mean `radius`?" when one of the expected names is close.
+fn suggest(message: &str) -> String {
+    let quoted: Vec<&str> = message.split('`').skip(1).step_by(2).collect();
+    match quoted.split_first() {
+        Some((word, known)) => {
+            let what = message.split(" `").next().unwrap_or("unknown name");
+            match crate::error::closest(word, known.iter().copied()) {
+                Some(best) => format!("{what} `{word}`, did you mean `{best}`?"),
+                None => message.to_string(),
+            }
+        }
+        None => message.to_string(),
+    }
+}
+
+/// serde's Rust type names, in words.
+fn plain_types(message: &str) -> String {
+    message
+        .replace("expected f64", "expected a number")
+        .replace("expected u32", "expected a whole number ≥ 0")
 }
 
 /// serde_json appends " at line L column C"; the error reports those itself.
@@ -218,31 +361,73 @@ fn strip_position(message: &str) -> String {
 /// Collects problems instead of stopping at the first one.
 struct Checker {
     problems: Vec<Problem>,
+    warnings: Vec<Problem>,
 }
 
 impl Checker {
     fn fail(&mut self, json_path: impl Into<String>, message: impl Into<String>) {
-        self.problems.push(Problem {
-            json_path: json_path.into(),
-            message: message.into(),
-        });
+        self.problems.push(Problem::new(json_path, message));
+    }
+
+    fn warn(&mut self, json_path: impl Into<String>, message: impl Into<String>) {
+        self.warnings.push(Problem::new(json_path, message));
     }
 
     fn finite(&mut self, json_path: &str, values: &[f64]) -> bool {
-        let ok = values.iter().all(|v| v.is_finite());
+        let ok = values
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE);
         if !ok {
-            self.fail(json_path, format!("{values:?} is not a finite number"));
+            self.fail(
+                json_path,
+                format!(
+                    "{} is too large; expected numbers of at most {MAX_COORDINATE:e} in size",
+                    numbers(values)
+                ),
+            );
         }
         ok
     }
 
-    fn non_negative(&mut self, json_path: &str, values: &[f64]) {
-        if self.finite(json_path, values) && values.iter().any(|&v| v < 0.0) {
+    fn non_negative(&mut self, json_path: &str, values: &[f64]) -> bool {
+        if !self.finite(json_path, values) {
+            return false;
+        }
+        let ok = values.iter().all(|&v| v >= 0.0);
+        if !ok {
             self.fail(
                 json_path,
-                format!("{values:?} is negative; expected a value ≥ 0"),
+                format!("{} is negative; expected a value ≥ 0", numbers(values)),
             );
         }
+        ok
+    }
+
+    /// A surface colour: channels ≥ 0, and a warning above 1 (the surface would reflect
+    /// more light than it receives).
+    fn surface_color(&mut self, json_path: &str, color: &[f64; 3]) {
+        if self.non_negative(json_path, color) && color.iter().any(|&c| c > 1.0) {
+            self.warn(
+                json_path,
+                format!(
+                    "{} has a channel above 1: the surface gives back more light than it receives",
+                    numbers(color)
+                ),
+            );
+        }
+    }
+}
+
+/// The largest coordinate, radius or colour a scene may use: beyond it, squares and
+/// products of numbers overflow.
+pub const MAX_COORDINATE: f64 = 1e100;
+
+/// `[1, 2.5, -3]` or `2.5`, as the numbers would be written in the file.
+fn numbers(values: &[f64]) -> String {
+    let all: Vec<String> = values.iter().map(|v| format!("{v}")).collect();
+    match all.as_slice() {
+        [one] => one.clone(),
+        _ => format!("[{}]", all.join(", ")),
     }
 }
 
@@ -250,36 +435,44 @@ fn vec3(v: [f64; 3]) -> Vec3 {
     Vec3::from_array(v)
 }
 
-fn build(file: SceneFile, path: &Path) -> Result<Scene> {
+/// Checks the parsed file and builds the scene; on failure, every problem found.
+fn build(
+    file: SceneFile,
+    path: &Path,
+    options: &LoadOptions,
+) -> std::result::Result<Scene, Vec<Problem>> {
     let mut check = Checker {
         problems: Vec::new(),
+        warnings: Vec::new(),
     };
 
     // Camera.
     let c = &file.camera;
-    check.finite("camera.eye", &c.eye);
-    check.finite("camera.look_at", &c.look_at);
-    check.finite("camera.up", &c.up);
+    let eye_ok = check.finite("camera.eye", &c.eye);
+    let look_ok = check.finite("camera.look_at", &c.look_at);
+    let up_ok = check.finite("camera.up", &c.up);
     if !(c.fov_deg > 0.0 && c.fov_deg < 180.0) {
         check.fail(
             "camera.fov_deg",
             format!("{} is out of range; expected 0 < fov_deg < 180", c.fov_deg),
         );
     }
-    if c.width == 0 || c.height == 0 {
+    let width = options.width.unwrap_or(c.width);
+    let height = options.height.unwrap_or(c.height);
+    if options.width.is_none() && c.width == 0 {
+        check.fail("camera.width", "0 pixels wide; expected width ≥ 1");
+    }
+    if options.height.is_none() && c.height == 0 {
+        check.fail("camera.height", "0 pixels high; expected height ≥ 1");
+    }
+    let pixels = u64::from(width) * u64::from(height);
+    if options.width.is_none() && options.height.is_none() && pixels > options.max_pixels {
         check.fail(
-            "camera",
+            "camera.width",
             format!(
-                "the image is {}×{}; width and height must be at least 1",
-                c.width, c.height
-            ),
-        );
-    } else if u64::from(c.width) * u64::from(c.height) > MAX_PIXELS {
-        check.fail(
-            "camera",
-            format!(
-                "the image is {}×{}, more than {MAX_PIXELS} pixels",
-                c.width, c.height
+                "the image is {width}×{height} = {pixels} pixels, more than the limit of {}; \
+                 make it smaller or pass --max-pixels {pixels}",
+                options.max_pixels
             ),
         );
     }
@@ -288,29 +481,38 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
         vec3(c.look_at),
         vec3(c.up),
         c.fov_deg,
-        c.width,
-        c.height,
+        width,
+        height,
     );
-    if camera.is_none() && c.eye != c.look_at {
-        check.fail(
-            "camera.up",
-            format!("{:?} is parallel to the viewing direction", c.up),
-        );
-    } else if camera.is_none() {
-        check.fail(
-            "camera.look_at",
-            "equals camera.eye: the camera looks nowhere",
-        );
+    if camera.is_none() && eye_ok && look_ok && up_ok {
+        if c.eye == c.look_at {
+            check.fail(
+                "camera.look_at",
+                format!(
+                    "{} equals camera.eye: the camera looks nowhere",
+                    numbers(&c.look_at)
+                ),
+            );
+        } else {
+            check.fail(
+                "camera.up",
+                format!(
+                    "{} is parallel to the viewing direction look_at − eye; \
+                     expected a vector pointing to the top of the image",
+                    numbers(&c.up)
+                ),
+            );
+        }
     }
 
     // Global settings.
     check.non_negative("background", &file.background);
     check.non_negative("ambient", &file.ambient);
-    if file.max_depth > MAX_DEPTH_LIMIT {
+    if !(1..=MAX_DEPTH_LIMIT).contains(&file.max_depth) {
         check.fail(
             "max_depth",
             format!(
-                "{} is too deep; expected at most {MAX_DEPTH_LIMIT}",
+                "{} is out of range; expected 1 ≤ max_depth ≤ {MAX_DEPTH_LIMIT}",
                 file.max_depth
             ),
         );
@@ -342,19 +544,32 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
     let mut material_index = BTreeMap::new();
     for (name, m) in &file.materials {
         let at = |field: &str| format!("materials.{name}.{field}");
-        check.non_negative(&at("color"), &m.color);
-        check.non_negative(&at("kd"), &[m.kd]);
-        check.non_negative(&at("ks"), &[m.ks]);
-        check.non_negative(&at("kt"), &[m.kt]);
+        check.surface_color(&at("color"), &m.color);
+        let kd = check.non_negative(&at("kd"), &[m.kd]);
+        let ks = check.non_negative(&at("ks"), &[m.ks]);
+        let kt = check.non_negative(&at("kt"), &[m.kt]);
+        if kd && ks && kt && m.kd + m.ks + m.kt > 1.0 {
+            check.warn(
+                format!("materials.{name}"),
+                format!(
+                    "kd + ks + kt = {} + {} + {} = {} is more than 1: the surface gives back \
+                     more light than it receives",
+                    m.kd,
+                    m.ks,
+                    m.kt,
+                    m.kd + m.ks + m.kt
+                ),
+            );
+        }
         check.non_negative(&at("shininess"), &[m.shininess]);
         if let Some(s) = m.specular {
             check.non_negative(&at("specular"), &[s]);
         }
-        if !(m.ior > 0.0 && m.ior.is_finite()) {
+        if !(m.ior > 0.0 && m.ior.is_finite() && m.ior <= MAX_COORDINATE) {
             check.fail(
                 at("ior"),
                 format!(
-                    "{} is not a valid index of refraction; expected ior > 0",
+                    "{} is not a valid index of refraction; expected ior > 0 (1 for air, 1.5 for glass)",
                     m.ior
                 ),
             );
@@ -383,48 +598,13 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
     for (i, o) in file.objects.iter().enumerate() {
         let at = format!("objects[{i}]");
         let shape = match (&o.sphere, &o.polygon) {
-            (Some(s), None) => {
-                let ok = check.finite(&format!("{at}.sphere.center"), &s.center);
-                if !(s.radius > 0.0 && s.radius.is_finite()) {
-                    check.fail(
-                        format!("{at}.sphere.radius"),
-                        format!("{} is not a valid radius; expected radius > 0", s.radius),
-                    );
-                    None
-                } else {
-                    ok.then(|| {
-                        Shape::Sphere(Sphere {
-                            center: vec3(s.center),
-                            radius: s.radius,
-                        })
-                    })
-                }
-            }
-            (None, Some(p)) => {
-                let finite = p
-                    .vertices
-                    .iter()
-                    .enumerate()
-                    .all(|(k, v)| check.finite(&format!("{at}.polygon.vertices[{k}]"), v));
-                let uvs =
-                    p.uv.as_ref()
-                        .map(|uv| uv.iter().map(|&[u, v]| Vec2::new(u, v)).collect());
-                if finite {
-                    match Polygon::new(p.vertices.iter().copied().map(vec3).collect(), uvs) {
-                        Ok(polygon) => Some(Shape::Polygon(polygon)),
-                        Err(why) => {
-                            check.fail(format!("{at}.polygon"), why.to_string());
-                            None
-                        }
-                    }
-                } else {
-                    None
-                }
-            }
+            (Some(s), None) => build_sphere(s, &at, &mut check),
+            (None, Some(p)) => build_polygon(p, &at, &mut check),
             (Some(_), Some(_)) => {
                 check.fail(
-                    at.clone(),
-                    "has both \"sphere\" and \"polygon\"; an object is one shape",
+                    format!("{at}.polygon"),
+                    "an object has one shape, and this one also has a \"sphere\"; \
+                     make them two objects",
                 );
                 None
             }
@@ -439,14 +619,21 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
         let material = match material_index.get(&o.material) {
             Some(&m) => Some(m),
             None => {
-                let known: Vec<&str> = material_index.keys().map(String::as_str).collect();
-                check.fail(
-                    format!("{at}.material"),
-                    format!(
-                        "unknown material \"{}\"; the scene defines {known:?}",
+                let known = material_index.keys().map(String::as_str);
+                let message = match crate::error::closest(&o.material, known) {
+                    Some(best) => format!(
+                        "unknown material \"{}\", did you mean \"{best}\"?",
                         o.material
                     ),
-                );
+                    None => {
+                        let known: Vec<&str> = material_index.keys().map(String::as_str).collect();
+                        format!(
+                            "unknown material \"{}\"; the scene defines {known:?}",
+                            o.material
+                        )
+                    }
+                };
+                check.fail(format!("{at}.material"), message);
                 None
             }
         };
@@ -459,7 +646,7 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
         if let Some(first) = names.insert(name.clone(), i) {
             check.fail(
                 format!("{at}.name"),
-                format!("\"{name}\" is already the name of objects[{first}]"),
+                format!("\"{name}\" is already the name of objects[{first}]; names must differ"),
             );
         }
         if let (Some(shape), Some(material)) = (shape, material) {
@@ -471,13 +658,29 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
         }
     }
 
-    if !check.problems.is_empty() {
-        return Err(Error::Invalid {
-            path: path.to_path_buf(),
-            problems: check.problems,
-        });
+    // A light inside an opaque sphere lights nothing outside it.
+    for (i, light) in lights.iter().enumerate() {
+        for object in &objects {
+            if let Shape::Sphere(s) = &object.shape {
+                let opaque = materials.get(object.material).is_some_and(|m| m.kt == 0.0);
+                if opaque && (light.position - s.center).length() < s.radius {
+                    check.warn(
+                        format!("lights[{i}].position"),
+                        format!(
+                            "the light is inside \"{}\", which is opaque (kt = 0): \
+                             it lights nothing outside it",
+                            object.name
+                        ),
+                    );
+                }
+            }
+        }
     }
-    let camera = camera.ok_or_else(|| Error::Usage("unreachable: camera checked".into()))?;
+
+    let camera = match camera {
+        Some(camera) if check.problems.is_empty() => camera,
+        _ => return Err(check.problems),
+    };
 
     // Effects: what the scene lists (or uses), for the materials its objects use.
     let used_materials: Vec<&Material> = materials
@@ -503,7 +706,70 @@ fn build(file: SceneFile, path: &Path) -> Result<Scene> {
         lights,
         materials,
         objects,
+        warnings: check.warnings,
     })
+}
+
+fn build_sphere(s: &SphereFile, at: &str, check: &mut Checker) -> Option<Shape> {
+    let center_ok = check.finite(&format!("{at}.sphere.center"), &s.center);
+    if !(s.radius > 0.0 && s.radius.is_finite() && s.radius <= MAX_COORDINATE) {
+        check.fail(
+            format!("{at}.sphere.radius"),
+            format!("{} is not a valid radius; expected radius > 0", s.radius),
+        );
+        return None;
+    }
+    center_ok.then(|| {
+        Shape::Sphere(Sphere {
+            center: vec3(s.center),
+            radius: s.radius,
+        })
+    })
+}
+
+fn build_polygon(p: &PolygonFile, at: &str, check: &mut Checker) -> Option<Shape> {
+    let mut finite = true;
+    for (k, v) in p.vertices.iter().enumerate() {
+        finite &= check.finite(&format!("{at}.polygon.vertices[{k}]"), v);
+    }
+    if let Some(uv) = &p.uv {
+        for (k, v) in uv.iter().enumerate() {
+            finite &= check.finite(&format!("{at}.polygon.uv[{k}]"), v);
+        }
+    }
+    if !finite {
+        return None;
+    }
+    let uvs =
+        p.uv.as_ref()
+            .map(|uv| uv.iter().map(|&[u, v]| Vec2::new(u, v)).collect());
+    match Polygon::new(p.vertices.iter().copied().map(vec3).collect(), uvs) {
+        Ok(polygon) => Some(Shape::Polygon(polygon)),
+        Err(why) => {
+            let vertex = match why {
+                PolygonError::RepeatedVertex(k)
+                | PolygonError::NotConvex(k)
+                | PolygonError::NotPlanar { index: k, .. } => {
+                    format!("{at}.polygon.vertices[{k}]")
+                }
+                PolygonError::UvCount { .. } => format!("{at}.polygon.uv"),
+                PolygonError::TooFewVertices(_) | PolygonError::Degenerate => {
+                    format!("{at}.polygon.vertices")
+                }
+            };
+            let hint = match why {
+                PolygonError::NotConvex(_) => {
+                    "; list the vertices counter-clockwise around a convex outline, or split it"
+                }
+                PolygonError::Degenerate | PolygonError::RepeatedVertex(_) => {
+                    "; a polygon needs at least 3 distinct vertices that are not on one line"
+                }
+                _ => "",
+            };
+            check.fail(vertex, format!("{why}{hint}"));
+            None
+        }
+    }
 }
 
 fn build_texture(
@@ -514,9 +780,9 @@ fn build_texture(
 ) -> Option<Texture> {
     match texture {
         TextureFile::Checker { even, odd, size } => {
-            check.non_negative(&format!("{at}.checker.even"), even);
-            check.non_negative(&format!("{at}.checker.odd"), odd);
-            if !(*size > 0.0 && size.is_finite()) {
+            check.surface_color(&format!("{at}.checker.even"), even);
+            check.surface_color(&format!("{at}.checker.odd"), odd);
+            if !(*size > 0.0 && size.is_finite() && *size <= MAX_COORDINATE) {
                 check.fail(
                     format!("{at}.checker.size"),
                     format!("{size} is not a valid size; expected size > 0"),
@@ -530,7 +796,7 @@ fn build_texture(
             })
         }
         TextureFile::Image { path, size } => {
-            if !(*size > 0.0 && size.is_finite()) {
+            if !(*size > 0.0 && size.is_finite() && *size <= MAX_COORDINATE) {
                 check.fail(
                     format!("{at}.image.size"),
                     format!("{size} is not a valid size; expected size > 0"),

@@ -4,17 +4,21 @@
 //! reads it.
 
 mod file;
+pub mod spans;
 
 use std::path::PathBuf;
 
 use crate::camera::Camera;
 use crate::effects::{Effect, EffectPlan, Effects};
+use crate::error::Problem;
 use crate::geometry::Shape;
 use crate::light::PointLight;
 use crate::material::Material;
 use crate::math::Color;
 
-pub use file::{load, parse, MAX_DEPTH_LIMIT, MAX_PIXELS};
+pub use file::{
+    load, load_with, parse, parse_with, LoadOptions, MAX_COORDINATE, MAX_DEPTH_LIMIT, MAX_PIXELS,
+};
 
 /// One object of the scene: a named shape made of a material.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,6 +54,10 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// The objects.
     pub objects: Vec<Object>,
+    /// What looks wrong but does not stop the render (kd + ks + kt > 1, a light inside an
+    /// opaque object, ...), located in the file; the command line prints them as
+    /// `warning: ...`.
+    pub warnings: Vec<Problem>,
 }
 
 impl Scene {
