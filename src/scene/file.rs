@@ -268,11 +268,24 @@ fn char_len(text: &str, range: &std::ops::Range<usize>) -> usize {
 fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path) -> Error {
     let raw = strip_position(&err.to_string());
     let parser_offset = spans::offset_of(text, err.line(), err.column());
-    let syntax = err.is_syntax() || err.is_eof();
+    // A value of the wrong kind where an enum is expected is reported as a syntax error,
+    // though the JSON is well formed.
+    let well_formed = || serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok();
+    let syntax = (err.is_syntax() || err.is_eof()) && (json_path == "." || !well_formed());
     if json_path == "." || (syntax && raw != "number out of range") {
-        let (line, column) = spans::line_column(text, parser_offset);
-        let message = if err.is_eof() {
+        // At the end of the file, point just past its last character.
+        let offset = if err.is_eof() {
+            text.trim_end().len()
+        } else {
+            parser_offset
+        };
+        let (line, column) = spans::line_column(text, offset);
+        let message = if text.trim().is_empty() {
+            "the file is empty; a scene is a JSON object (see scenes/README.md)".to_string()
+        } else if err.is_eof() {
             format!("{raw}: the file ends before the JSON is complete (a missing `}}` or `]`?)")
+        } else if raw.starts_with("expected `,`") {
+            format!("{raw}: is a `,` missing before this?")
         } else {
             raw
         };
@@ -298,8 +311,12 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             format!("{number} is out of range: every number must be finite (at most about 1.8e308 in size)"),
         )
     } else if raw.starts_with("unknown field") || raw.starts_with("unknown variant") {
+        // The unknown name: a field's key, an enum's key inside the value, or a string.
+        let word = raw.split('`').nth(1).unwrap_or_default();
         let at = spans
-            .get(&json_path)
+            .get(&format!("{json_path}.{word}"))
+            .filter(|_| raw.starts_with("unknown variant"))
+            .or_else(|| spans.get(&json_path))
             .and_then(|s| s.key.clone())
             .or_else(|| span.map(|s| s.value.clone()));
         (
@@ -307,13 +324,24 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             at.as_ref().map_or(1, |r| char_len(text, r)),
             suggest(&raw),
         )
+    } else if raw.starts_with("duplicate field") {
+        (
+            parser_offset,
+            1,
+            format!("{raw}: each field may appear only once"),
+        )
     } else if raw.starts_with("missing field") {
         (span.map_or(parser_offset, |s| s.value.start), 1, raw)
     } else {
+        let message = if json_path.ends_with(".texture") && raw == "expected value" {
+            "expected {\"checker\": {...}} or {\"image\": {...}}".to_string()
+        } else {
+            plain_types(&raw)
+        };
         (
             span.map_or(parser_offset, |s| s.value.start),
             span.map_or(1, |s| char_len(text, &s.value)),
-            plain_types(&raw),
+            message,
         )
     };
     let (line, column) = spans::line_column(text, offset);
@@ -345,9 +373,21 @@ fn suggest(message: &str) -> String {
 
 /// serde's Rust type names, in words.
 fn plain_types(message: &str) -> String {
-    message
+    let message = message
         .replace("expected f64", "expected a number")
         .replace("expected u32", "expected a whole number ≥ 0")
+        .replace("expected a sequence", "expected a list [...]")
+        .replace("expected a map", "expected an object {...}");
+    if let Some(i) = message.find("expected enum TextureFile") {
+        return format!(
+            "{}expected {{\"checker\": {{...}}}} or {{\"image\": {{...}}}}",
+            &message[..i]
+        );
+    }
+    match message.find("expected struct ") {
+        Some(i) => format!("{}expected an object {{...}}", &message[..i]),
+        None => message,
+    }
 }
 
 /// serde_json appends " at line L column C"; the error reports those itself.

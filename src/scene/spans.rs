@@ -163,13 +163,11 @@ impl Scanner<'_> {
                 }
             }
         }
-        self.spans.insert(
-            path,
-            Span {
-                key,
-                value: start..self.at,
-            },
-        );
+        // A repeated key keeps its first place: that is the one the parser reads first.
+        self.spans.entry(path).or_insert(Span {
+            key,
+            value: start..self.at,
+        });
         Some(())
     }
 
