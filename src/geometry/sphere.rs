@@ -163,8 +163,11 @@ pub fn sphere_normal(sphere: &Sphere, p: Vec3) -> Vec3 {
 pub fn sphere_hit_point(ray: &Ray, sphere: &Sphere, t: f64) -> (Vec3, Vec3) {
     let mut relative = (ray.origin - sphere.center) + t * ray.direction;
     let length = relative.length();
-    if length > 0.0 {
+    if length > 0.0 && length.is_finite() {
         relative *= sphere.radius / length;
+    } else {
+        // A ray from very far away can round p − c to nothing: take the point facing it.
+        relative = -sphere.radius * ray.direction;
     }
     let point = sphere.center + relative;
     let error = gamma(5) * relative.abs() + gamma(2) * (sphere.center.abs() + relative.abs());

@@ -429,24 +429,32 @@ impl Checker {
         ok
     }
 
-    fn non_negative(&mut self, json_path: &str, values: &[f64]) -> bool {
+    /// Values in `0 ≤ v ≤ max`.
+    fn non_negative(&mut self, json_path: &str, values: &[f64], max: f64) -> bool {
         if !self.finite(json_path, values) {
             return false;
         }
-        let ok = values.iter().all(|&v| v >= 0.0);
-        if !ok {
+        if values.iter().any(|&v| v < 0.0) {
             self.fail(
                 json_path,
                 format!("{} is negative; expected a value ≥ 0", numbers(values)),
             );
+            return false;
         }
-        ok
+        if values.iter().any(|&v| v > max) {
+            self.fail(
+                json_path,
+                format!("{} is too large; expected at most {max}", numbers(values)),
+            );
+            return false;
+        }
+        true
     }
 
     /// A surface colour: channels ≥ 0, and a warning above 1 (the surface would reflect
     /// more light than it receives).
     fn surface_color(&mut self, json_path: &str, color: &[f64; 3]) {
-        if self.non_negative(json_path, color) && color.iter().any(|&c| c > 1.0) {
+        if self.non_negative(json_path, color, MAX_INTENSITY) && color.iter().any(|&c| c > 1.0) {
             self.warn(
                 json_path,
                 format!(
@@ -458,9 +466,19 @@ impl Checker {
     }
 }
 
-/// The largest coordinate, radius or colour a scene may use: beyond it, squares and
-/// products of numbers overflow.
-pub const MAX_COORDINATE: f64 = 1e100;
+/// The largest coordinate, radius, size or exponent a scene may use (in magnitude): far
+/// beyond any scene, and small enough that no product the tracer forms overflows.
+pub const MAX_COORDINATE: f64 = 1e30;
+
+/// The largest colour channel (of a surface, a light, the ambient light or the background).
+pub const MAX_INTENSITY: f64 = 1e6;
+
+/// The largest coefficient `kd`, `ks`, `kt` or `specular`: even `ks = kt = 100` at every
+/// level of a ray tree 64 deep keeps every colour finite.
+pub const MAX_COEFFICIENT: f64 = 100.0;
+
+/// The largest index of refraction; the smallest is its inverse.
+pub const MAX_IOR: f64 = 100.0;
 
 /// `[1, 2.5, -3]` or `2.5`, as the numbers would be written in the file.
 fn numbers(values: &[f64]) -> String {
@@ -546,8 +564,8 @@ fn build(
     }
 
     // Global settings.
-    check.non_negative("background", &file.background);
-    check.non_negative("ambient", &file.ambient);
+    check.non_negative("background", &file.background, MAX_INTENSITY);
+    check.non_negative("ambient", &file.ambient, MAX_INTENSITY);
     if !(1..=MAX_DEPTH_LIMIT).contains(&file.max_depth) {
         check.fail(
             "max_depth",
@@ -571,7 +589,7 @@ fn build(
     let mut lights = Vec::new();
     for (i, light) in file.lights.iter().enumerate() {
         check.finite(&format!("lights[{i}].position"), &light.position);
-        check.non_negative(&format!("lights[{i}].color"), &light.color);
+        check.non_negative(&format!("lights[{i}].color"), &light.color, MAX_INTENSITY);
         lights.push(PointLight {
             position: vec3(light.position),
             color: vec3(light.color),
@@ -585,9 +603,9 @@ fn build(
     for (name, m) in &file.materials {
         let at = |field: &str| format!("materials.{name}.{field}");
         check.surface_color(&at("color"), &m.color);
-        let kd = check.non_negative(&at("kd"), &[m.kd]);
-        let ks = check.non_negative(&at("ks"), &[m.ks]);
-        let kt = check.non_negative(&at("kt"), &[m.kt]);
+        let kd = check.non_negative(&at("kd"), &[m.kd], MAX_COEFFICIENT);
+        let ks = check.non_negative(&at("ks"), &[m.ks], MAX_COEFFICIENT);
+        let kt = check.non_negative(&at("kt"), &[m.kt], MAX_COEFFICIENT);
         if kd && ks && kt && m.kd + m.ks + m.kt > 1.0 {
             check.warn(
                 format!("materials.{name}"),
@@ -601,16 +619,17 @@ fn build(
                 ),
             );
         }
-        check.non_negative(&at("shininess"), &[m.shininess]);
+        check.non_negative(&at("shininess"), &[m.shininess], MAX_COORDINATE);
         if let Some(s) = m.specular {
-            check.non_negative(&at("specular"), &[s]);
+            check.non_negative(&at("specular"), &[s], MAX_COEFFICIENT);
         }
-        if !(m.ior > 0.0 && m.ior.is_finite() && m.ior <= MAX_COORDINATE) {
+        if !(m.ior >= 1.0 / MAX_IOR && m.ior <= MAX_IOR) {
             check.fail(
                 at("ior"),
                 format!(
-                    "{} is not a valid index of refraction; expected ior > 0 (1 for air, 1.5 for glass)",
-                    m.ior
+                    "{} is not a valid index of refraction; expected ior > 0, from {} to {MAX_IOR} (1 for air, 1.5 for glass)",
+                    m.ior,
+                    1.0 / MAX_IOR
                 ),
             );
         }
@@ -755,7 +774,10 @@ fn build_sphere(s: &SphereFile, at: &str, check: &mut Checker) -> Option<Shape> 
     if !(s.radius > 0.0 && s.radius.is_finite() && s.radius <= MAX_COORDINATE) {
         check.fail(
             format!("{at}.sphere.radius"),
-            format!("{} is not a valid radius; expected radius > 0", s.radius),
+            format!(
+                "{} is not a valid radius; expected 0 < radius ≤ {MAX_COORDINATE:e}",
+                s.radius
+            ),
         );
         return None;
     }

@@ -17,7 +17,8 @@ use crate::material::Material;
 use crate::math::Color;
 
 pub use file::{
-    load, load_with, parse, parse_with, LoadOptions, MAX_COORDINATE, MAX_DEPTH_LIMIT, MAX_PIXELS,
+    load, load_with, parse, parse_with, LoadOptions, MAX_COEFFICIENT, MAX_COORDINATE,
+    MAX_DEPTH_LIMIT, MAX_INTENSITY, MAX_IOR, MAX_PIXELS,
 };
 
 /// One object of the scene: a named shape made of a material.
