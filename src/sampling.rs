@@ -21,11 +21,13 @@ impl Sampling {
     pub fn pixel_color(self, x: u32, y: u32, mut shade: impl FnMut(f64, f64) -> Color) -> Color {
         match self {
             Self::Grid(n) => {
+                // A grid of 0 would average nothing: it is taken as 1.
+                let n = n.max(1);
                 let mut sum = Color::ZERO;
                 for (sx, sy) in sample_grid(x, y, n) {
                     sum += shade(sx, sy);
                 }
-                sum / f64::from(n * n)
+                sum / (f64::from(n) * f64::from(n))
             }
         }
     }

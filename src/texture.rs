@@ -60,9 +60,13 @@ impl ImageTexture {
     #[must_use]
     pub fn texel(&self, uv: Vec2) -> Color {
         let s = (uv / self.size).fract_gl();
-        let column = ((s.x * f64::from(self.width)) as u32).min(self.width - 1);
-        let row = ((s.y * f64::from(self.height)) as u32).min(self.height - 1);
-        self.texels[(row * self.width + column) as usize]
+        let column = ((s.x * f64::from(self.width)) as u32).min(self.width.saturating_sub(1));
+        let row = ((s.y * f64::from(self.height)) as u32).min(self.height.saturating_sub(1));
+        // An empty or inconsistent texel list shows black rather than failing.
+        self.texels
+            .get(row as usize * self.width as usize + column as usize)
+            .copied()
+            .unwrap_or(Color::ZERO)
     }
 }
 

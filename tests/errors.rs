@@ -617,3 +617,62 @@ fn a_failed_render_keeps_the_previous_output() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_output_that_is_the_scene_itself_is_refused() {
+    let dir = scratch("output-is-scene");
+    let scene = dir.join("s.json");
+    let original = std::fs::read(root().join("scenes/lessons/02-sphere.json")).unwrap();
+    std::fs::write(&scene, &original).unwrap();
+    let scene = scene.to_str().unwrap();
+    for args in [
+        vec!["render", scene, "-o", scene],
+        vec!["render", scene, "-o", "x.png", "--stats-json", scene],
+        vec!["trace", scene, "--pixel", "1,1", "--json", scene],
+    ] {
+        let out = whitted(&args);
+        let stderr = text(&out.stderr).replace(dir.to_str().unwrap(), "[scratch]");
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(
+            stderr,
+            "error: [scratch]/s.json is the scene file; give the output another name\n"
+        );
+    }
+    assert_eq!(std::fs::read(dir.join("s.json")).unwrap(), original);
+    assert!(!root().join("x.png").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_readme_shows_what_the_command_prints() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section = &readme[readme.find("## Errors").expect("an Errors section")..];
+    let block = section
+        .split("```text\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("a text block");
+    let (command, shown) = block.split_once('\n').unwrap();
+    let args: Vec<&str> = command
+        .strip_prefix("$ whitted ")
+        .expect("a command")
+        .split(' ')
+        .collect();
+    let dir = scratch("readme");
+    let out = dir.join("out.png");
+    let args: Vec<&str> = args
+        .iter()
+        .map(|a| {
+            if *a == "out.png" {
+                out.to_str().unwrap()
+            } else {
+                a
+            }
+        })
+        .collect();
+    let output = whitted(&args);
+    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(text(&output.stderr), shown);
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -340,13 +340,13 @@ fn every_shipped_scene_survives_each_nasty_number_in_each_place() {
             .filter(|r| is_number(&text[(*r).clone()]))
             .count();
         for i in 0..count {
-            for v in 0..NASTY.len() {
+            for (v, value) in NASTY.iter().enumerate() {
                 let bytes = apply(&text, &Mutation::NastyNumber(i, v));
                 let outcome = std::panic::catch_unwind(|| check(&path, &bytes));
                 match outcome {
                     Ok(Ok(())) => {}
-                    Ok(Err(e)) => panic!("{name}, number {i} := {}: {e}", NASTY[v]),
-                    Err(_) => panic!("{name}, number {i} := {}: panicked", NASTY[v]),
+                    Ok(Err(e)) => panic!("{name}, number {i} := {value}: {e}"),
+                    Err(_) => panic!("{name}, number {i} := {value}: panicked"),
                 }
                 cases += 1;
             }

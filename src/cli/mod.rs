@@ -218,6 +218,21 @@ impl SceneArgs {
     }
 }
 
+/// Refuses an output that would overwrite the scene being read.
+pub(crate) fn check_not_the_scene(output: &std::path::Path, scene: &std::path::Path) -> Result<()> {
+    let same = match (output.canonicalize(), scene.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if same {
+        return Err(Error::Usage(format!(
+            "{} is the scene file; give the output another name",
+            output.display()
+        )));
+    }
+    Ok(())
+}
+
 pub(crate) fn check_pixel(scene: &Scene, (x, y): (u32, u32)) -> Result<()> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     if x >= w || y >= h {

@@ -120,6 +120,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     .into_iter()
     .flatten()
     {
+        super::check_not_the_scene(path, &args.scene.scene)?;
         output::atomic::check_writable(path)?;
     }
     let loaded = Instant::now();

@@ -31,6 +31,7 @@ pub fn run(args: &TraceArgs) -> Result<()> {
     let scene = args.scene.load()?;
     check_pixel(&scene, args.pixel)?;
     if let Some(path) = &args.json {
+        super::check_not_the_scene(path, &args.scene.scene)?;
         output::atomic::check_writable(path)?;
     }
     let tracer = args.scene.tracer(&scene);

@@ -953,4 +953,69 @@ mod tests {
             other => panic!("expected invalid, got {other:?}"),
         }
     }
+
+    #[test]
+    fn suggestions_name_the_closest_expected_name() {
+        assert_eq!(
+            suggest("unknown field `radus`, expected `center` or `radius`"),
+            "unknown field `radus`, did you mean `radius`?"
+        );
+        assert_eq!(
+            suggest("unknown variant `image2`, expected `checker` or `image`"),
+            "unknown variant `image2`, did you mean `image`?"
+        );
+        let far = "unknown field `zzz`, expected `center` or `radius`";
+        assert_eq!(suggest(far), far);
+    }
+
+    #[test]
+    fn problems_are_located_at_their_values() {
+        let text = MINIMAL.replace("\"radius\": 1", "\"radius\": -1");
+        match parse(&text, Path::new("s.json")) {
+            Err(Error::Invalid { problems, .. }) => {
+                let p = &problems[0];
+                assert_eq!((p.line, p.column), (4, 64));
+                let line = text.lines().nth(3).unwrap();
+                assert_eq!(&line[63..65], "-1");
+                assert!(p.snippet.ends_with("^^"), "{}", p.snippet);
+            }
+            other => panic!("expected invalid, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_size_given_by_the_caller_replaces_the_files() {
+        let text = MINIMAL.replace("\"width\": 4", "\"width\": 0");
+        assert!(parse(&text, Path::new("s.json")).is_err());
+        let options = LoadOptions {
+            width: Some(10),
+            ..LoadOptions::default()
+        };
+        let scene = parse_with(&text, Path::new("s.json"), &options).unwrap();
+        assert_eq!((scene.camera.width, scene.camera.height), (10, 3));
+        let small = LoadOptions {
+            max_pixels: 11,
+            ..LoadOptions::default()
+        };
+        match parse_with(MINIMAL, Path::new("s.json"), &small) {
+            Err(Error::Invalid { problems, .. }) => {
+                assert_eq!(problems[0].json_path, "camera.width");
+                assert!(problems[0].message.contains("--max-pixels 12"));
+            }
+            other => panic!("expected invalid, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn suspicious_values_are_warnings_not_errors() {
+        let text = MINIMAL.replace("\"kd\": 0.8", "\"kd\": 0.8, \"ks\": 0.5");
+        let scene = parse(&text, Path::new("s.json")).unwrap();
+        let paths: Vec<&str> = scene
+            .warnings
+            .iter()
+            .map(|w| w.json_path.as_str())
+            .collect();
+        assert_eq!(paths, ["materials.red"]);
+        assert_eq!(scene.warnings[0].line, 3);
+    }
 }
