@@ -272,6 +272,17 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
     // though the JSON is well formed.
     let well_formed = || serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok();
     let syntax = (err.is_syntax() || err.is_eof()) && (json_path == "." || !well_formed());
+    let first = text.trim_start();
+    if !first.starts_with('{') && !first.is_empty() && well_formed() {
+        let (line, column) = spans::line_column(text, text.len() - first.len());
+        return Error::Syntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            message: "a scene is a JSON object {...} (see scenes/README.md)".into(),
+            snippet: crate::error::snippet(text, line, column, 1),
+        };
+    }
     if json_path == "." || (syntax && raw != "number out of range") {
         // At the end of the file, point just past its last character.
         let offset = if err.is_eof() {
@@ -1017,5 +1028,18 @@ mod tests {
             .collect();
         assert_eq!(paths, ["materials.red"]);
         assert_eq!(scene.warnings[0].line, 3);
+    }
+
+    #[test]
+    fn a_file_that_is_not_an_object_says_what_a_scene_is() {
+        for text in ["[1, 2]", "\n  3", "\"scene\""] {
+            match parse(text, Path::new("s.json")) {
+                Err(Error::Syntax { message, line, .. }) => {
+                    assert!(message.starts_with("a scene is a JSON object"), "{message}");
+                    assert_eq!(line, if text.starts_with('\n') { 2 } else { 1 });
+                }
+                other => panic!("expected a syntax error, got {other:?}"),
+            }
+        }
     }
 }
