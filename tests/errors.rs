@@ -240,7 +240,7 @@ fn a_polygon_off_its_plane_is_rejected() {
         "polygon_not_planar",
         bad_scene(
             "polygon-not-planar",
-            "off the polygon's plane (at most 7.228e-7 allowed)"
+            "polygon-not-planar.json:5:81: objects[0].polygon.vertices[3]: vertex 3 is 2.388e-1 off the polygon's plane (at most 1.723e-6 allowed)"
         )
     );
 }

@@ -134,15 +134,21 @@ impl Polygon {
         }
         let normal = twice_area_normal / twice_area;
         let limit = PLANARITY_TOLERANCE * extent;
-        for (index, v) in vertices.iter().enumerate() {
-            let distance = (*v - centroid).dot(normal).abs();
-            if distance > limit {
-                return Err(PolygonError::NotPlanar {
-                    index,
-                    distance,
-                    limit,
-                });
-            }
+        // The vertex farthest from the plane is the one to name.
+        let (index, distance) = vertices
+            .iter()
+            .map(|v| (*v - centroid).dot(normal).abs())
+            .enumerate()
+            .fold(
+                (0, 0.0),
+                |best, (i, d)| if d > best.1 { (i, d) } else { best },
+            );
+        if distance > limit {
+            return Err(PolygonError::NotPlanar {
+                index,
+                distance,
+                limit,
+            });
         }
         for i in 0..n {
             let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
