@@ -64,6 +64,10 @@ pub fn round_significant(x: f64, digits: i32) -> f64 {
     let magnitude = x.abs().log10().floor() as i32;
     let scale = 10f64.powi(digits - 1 - magnitude);
     let rounded = (x * scale).round() / scale;
+    if !rounded.is_finite() {
+        // Below about 1e-290 the scale overflows: such a value is kept as it is.
+        return x;
+    }
     // Go through the shortest decimal text so that 0.1 + 0.2 prints as 0.3.
     let text = format!("{:.*e}", (digits - 1).max(0) as usize, rounded);
     let value: f64 = text.parse().unwrap_or(rounded);
@@ -91,5 +95,14 @@ mod tests {
         let mut v = serde_json::json!({"a": [1, 2.123456789], "b": {"c": 7}});
         round_numbers(&mut v, 3);
         assert_eq!(v, serde_json::json!({"a": [1, 2.12], "b": {"c": 7}}));
+    }
+
+    #[test]
+    fn tiny_values_stay_finite() {
+        for x in [1e-300, -5e-324, 1e-310, 2.5e-290] {
+            let r = round_significant(x, 6);
+            assert!(r.is_finite(), "{x} became {r}");
+            assert!((r - x).abs() <= x.abs() * 1e-5, "{x} became {r}");
+        }
     }
 }
