@@ -2,10 +2,8 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
-    let cli = whitted::cli::Cli::parse();
+    let cli = whitted::cli::parse_args();
     match whitted::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {

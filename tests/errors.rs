@@ -588,12 +588,18 @@ fn bad_option_values_are_usage_errors() {
 
 #[test]
 fn help_documents_the_exit_codes() {
-    let out = whitted(&["--help"]);
-    assert!(out.status.success());
-    let help = text(&out.stdout);
-    assert!(help.contains("Exit codes:"), "{help}");
-    for code in ["0  success", "1  bad input", "2  bad usage"] {
-        assert!(help.contains(code), "{code:?} not in {help}");
+    for args in [
+        vec!["--help"],
+        vec!["render", "--help"],
+        vec!["trace", "--help"],
+    ] {
+        let out = whitted(&args);
+        assert!(out.status.success());
+        let help = text(&out.stdout);
+        assert!(help.contains("Exit codes:"), "{args:?}: {help}");
+        for code in ["0  success", "1  bad input", "2  bad usage"] {
+            assert!(help.contains(code), "{code:?} not in {help}");
+        }
     }
 }
 

@@ -225,6 +225,28 @@ fn node_is_finite(node: &RayNode) -> bool {
         && node.children.iter().all(node_is_finite)
 }
 
+/// True when every number-valued field of a ray tree's JSON holds numbers.
+fn numbers_present(value: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    match value {
+        Value::Object(map) => map.iter().all(|(key, v)| {
+            let numeric = matches!(
+                key.as_str(),
+                "color" | "weight" | "origin" | "t" | "point" | "normal" | "surface_color"
+            );
+            let ok = !numeric
+                || match v {
+                    Value::Number(_) => true,
+                    Value::Array(items) => items.iter().all(Value::is_number),
+                    _ => false,
+                };
+            ok && numbers_present(v)
+        }),
+        Value::Array(items) => items.iter().all(numbers_present),
+        _ => true,
+    }
+}
+
 /// Loads the bytes as the file at `path`; a scene that loads renders a few pixels.
 fn check(path: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
     // Relative texture paths resolve next to the original scene: parse with its path.
@@ -280,6 +302,10 @@ fn check(path: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
             for tree in whitted::render::trace_pixels(&tracer, &pixels[..2]) {
                 prop_assert!(is_finite3(tree.color));
                 prop_assert!(tree.samples.iter().all(node_is_finite), "{tree:?}");
+                // JSON has no NaN: a non-finite number would come out as null.
+                let json = whitted::output::json::to_pretty(&tree).unwrap();
+                let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+                prop_assert!(numbers_present(&value), "{json}");
             }
         }
     }

@@ -245,6 +245,22 @@ pub(crate) fn check_pixel(scene: &Scene, (x, y): (u32, u32)) -> Result<()> {
     Ok(())
 }
 
+/// The command line's definition, with the exit codes at the end of every `--help`.
+#[must_use]
+pub fn command() -> clap::Command {
+    use clap::CommandFactory;
+    Cli::command().mut_subcommands(|sub| sub.after_help(EXIT_CODES))
+}
+
+/// Parses the process's arguments as [`command`] defines them; on a mistake (or `--help`)
+/// prints clap's message and exits (code 2 for a mistake).
+#[must_use]
+pub fn parse_args() -> Cli {
+    use clap::FromArgMatches;
+    let matches = command().get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 /// Runs a parsed command line.
 ///
 /// # Errors
