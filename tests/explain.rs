@@ -541,18 +541,25 @@ fn every_lesson_has_a_figure_commands_exercises_and_answers() {
             "{name}: no answers"
         );
         if name != "00-notation.md" {
-            let figure = text
+            // A markdown image `![..](images/F)` or an HTML one `<img src="images/F" ..>`.
+            let file = text
                 .split("](images/")
                 .nth(1)
+                .and_then(|f| f.split(')').next())
+                .or_else(|| {
+                    text.split("src=\"images/")
+                        .nth(1)
+                        .and_then(|f| f.split('"').next())
+                })
                 .unwrap_or_else(|| panic!("{name}: no figure"));
-            let file = figure.split(')').next().unwrap();
             assert!(
                 root().join("lessons/images").join(file).is_file(),
                 "{name}: {file} missing"
             );
         }
     }
-    assert_eq!(lessons, 10);
+    // Notation, the nine stages of the lecture, numerical stability, accuracy and its cost.
+    assert_eq!(lessons, 12);
 }
 
 /// Every pixel of every shipped scene, at 16×12: no panic, only finite numbers, and the

@@ -181,6 +181,12 @@ const PINS: &[Pin] = &[
         properties: &[Blocked],
     },
     Pin {
+        scene: "scenes/lessons/11-far-away.json",
+        pixel: (40, 30),
+        samples: 1,
+        properties: &[ThroughGlass],
+    },
+    Pin {
         scene: "scenes/lessons/07-glass-cube.json",
         pixel: (40, 10),
         samples: 1,
