@@ -82,7 +82,7 @@ fn the_readme_names_functions_that_exist() {
             .collect();
         for name in cells[3].split('`').skip(1).step_by(2) {
             let last = name.rsplit("::").next().unwrap();
-            let defined = ["fn ", "struct ", "enum ", "trait "]
+            let defined = ["fn ", "struct ", "enum ", "trait ", "const "]
                 .iter()
                 .any(|k| sources.contains(&format!("{k}{last}")));
             assert!(
