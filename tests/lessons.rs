@@ -184,7 +184,7 @@ fn scratch_folder() -> PathBuf {
     dir
 }
 
-/// The output lines a command shows today: stdout, stderr, then `? N` for a failure.
+/// The output lines a command prints today (stdout, then stderr) and its exit code.
 fn shown_output(shown: &Shown, folder: &Path) -> (Vec<String>, i32) {
     let output = Command::new(env!("CARGO_BIN_EXE_whitted"))
         .args(&shown.args)
@@ -223,19 +223,8 @@ fn bless(shown: &Shown, folder: &Path) -> bool {
 }
 
 fn run(shown: &Shown, folder: &Path) -> Result<(), String> {
-    let output = Command::new(env!("CARGO_BIN_EXE_whitted"))
-        .args(&shown.args)
-        .current_dir(folder)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    let actual: Vec<&str> = stdout
-        .lines()
-        .chain(stderr.lines())
-        .map(str::trim_end)
-        .collect();
-    let code = output.status.code().unwrap_or(-1);
+    let (lines, code) = shown_output(shown, folder);
+    let actual: Vec<&str> = lines.iter().map(String::as_str).collect();
     if code != shown.exit_code || !lines_match(&shown.expected, &actual) {
         return Err(format!(
             "{}:{}: `whitted {}` (exit {code}, lesson expects {}) printed:\n{}\n--- the lesson shows:\n{}",
