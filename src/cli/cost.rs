@@ -72,11 +72,11 @@ pub fn run(args: &CostArgs) -> Result<()> {
     };
     let run = cost::run_cost(&scene, base, adaptive, &load, options)?;
     cost::write_outputs(&args.out, &run)?;
-    print!("{}", cost::table_text(&run.report));
-    println!(
-        "wrote cost.json, cost.csv, cost.svg and {} heat maps to {}",
+    super::print_stdout(&cost::table_text(&run.report));
+    super::print_stdout(&format!(
+        "wrote cost.json, cost.csv, cost.svg and {} heat maps to {}\n",
         run.report.heat_maps.len(),
         args.out.display()
-    );
+    ));
     Ok(())
 }

@@ -51,6 +51,6 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
         Format::Json => to_json(&explanation)?,
     };
     // A closed pipe (`| head`) is not an error worth a panic.
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+    super::print_stdout(&text);
     Ok(())
 }

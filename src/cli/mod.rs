@@ -313,6 +313,14 @@ pub fn parse_args() -> Cli {
     Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
 }
 
+/// Prints `text` on standard output. A reader that went away (`whitted trace ... | head`)
+/// is not an error: what it did not read is simply not printed.
+pub(crate) fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}
+
 /// Runs a parsed command line.
 ///
 /// # Errors

@@ -231,7 +231,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         }
         if args.tree_json.is_none() && args.tree_svg.is_none() {
             for tree in &trees {
-                print!("{}", output::text::tree_text(tree));
+                super::print_stdout(&output::text::tree_text(tree));
             }
         }
     }
@@ -267,7 +267,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             },
         };
         if args.stats {
-            print!("{}", stats_text(&report));
+            super::print_stdout(&stats_text(&report));
         }
         if let Some(path) = &args.stats_json {
             output::atomic::write_atomic(path, output::json::to_pretty(&report)?.as_bytes())?;

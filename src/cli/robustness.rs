@@ -24,6 +24,6 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     } else {
         Effort::FULL
     };
-    print!("{}", table(&run_all(effort)));
+    super::print_stdout(&table(&run_all(effort)));
     Ok(())
 }

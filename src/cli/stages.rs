@@ -38,12 +38,12 @@ pub fn run(args: &StagesArgs) -> Result<()> {
     };
     let sheet = stages_image(&tracer, options)?;
     output::png::write_png(&sheet, &args.output, false)?;
-    println!(
-        "wrote {} ({}×{}, {} stages)",
+    super::print_stdout(&format!(
+        "wrote {} ({}×{}, {} stages)\n",
         args.output.display(),
         sheet.width,
         sheet.height,
         crate::stages::stage_scenes(&scene).len()
-    );
+    ));
     Ok(())
 }

@@ -47,7 +47,7 @@ pub fn run(args: &TraceArgs) -> Result<()> {
     let tracer = args.scene.tracer(&scene);
     let trees = trace_pixels(&tracer, &[args.pixel]);
     let tree = &trees[0];
-    print!("{}", output::text::tree_text(tree));
+    super::print_stdout(&output::text::tree_text(tree));
     if let Some(path) = &args.json {
         output::atomic::write_atomic(path, output::json::to_pretty(tree)?.as_bytes())?;
     }

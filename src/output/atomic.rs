@@ -1,6 +1,8 @@
 //! Writing a file all at once: to a temporary file in the same folder, then renamed over
 //! the target. A failed or interrupted run never leaves a truncated file behind, and never
-//! replaces a good file with a broken one.
+//! replaces a good file with a broken one. A symbolic link is followed, so the link stays
+//! and its target gets the new contents; a target that is not a regular file (a terminal,
+//! a pipe, `/dev/stdout`) is written straight through, since it cannot be replaced.
 
 use std::fs;
 use std::io::Write;
@@ -13,6 +15,11 @@ use crate::error::{Error, Result};
 /// # Errors
 /// [`Error::Write`] naming the problem.
 pub fn check_writable(path: &Path) -> Result<()> {
+    let target = resolve(path);
+    if is_special(&target) {
+        return Ok(());
+    }
+    let path = target.as_path();
     let fail = |message: &str| {
         Err(Error::Write {
             path: path.to_path_buf(),
@@ -49,6 +56,27 @@ pub fn check_writable(path: &Path) -> Result<()> {
     }
 }
 
+/// Where the bytes for `path` really go: symbolic links followed to their final target
+/// (a relative link is relative to its own folder).
+fn resolve(path: &Path) -> PathBuf {
+    let mut current = path.to_path_buf();
+    // A bound on the chain, as the operating system has one, in case links form a loop.
+    for _ in 0..40 {
+        let is_link = fs::symlink_metadata(&current).is_ok_and(|m| m.file_type().is_symlink());
+        match (is_link, fs::read_link(&current)) {
+            (true, Ok(target)) if target.is_absolute() => current = target,
+            (true, Ok(target)) => current = folder_of(&current).join(target),
+            _ => break,
+        }
+    }
+    current
+}
+
+/// True when `path` exists and is neither a regular file nor a folder (a device, a pipe).
+fn is_special(path: &Path) -> bool {
+    fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
 /// A hidden file next to `path`, unique to this process: `.NAME.PID.KIND`.
 fn temporary_for(path: &Path, kind: &str) -> PathBuf {
     let name = path
@@ -71,6 +99,18 @@ fn folder_of(path: &Path) -> PathBuf {
 /// temporary file is removed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     check_writable(path)?;
+    let target = resolve(path);
+    if is_special(&target) {
+        return fs::OpenOptions::new()
+            .write(true)
+            .open(&target)
+            .and_then(|mut f| f.write_all(bytes))
+            .map_err(|e| Error::Write {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            });
+    }
+    let path = target.as_path();
     let temporary = temporary_for(path, "tmp");
     let result = (|| -> std::io::Result<()> {
         let mut file = fs::File::create(&temporary)?;
@@ -101,6 +141,30 @@ mod tests {
         assert_eq!(fs::read(&target).unwrap(), b"two");
         assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_followed_and_kept() {
+        let dir = std::env::temp_dir().join(format!("whitted-atomic-link-{}", std::process::id()));
+        fs::create_dir_all(dir.join("real")).unwrap();
+        let link = dir.join("link.png");
+        std::os::unix::fs::symlink("real/target.png", &link).unwrap();
+        write_atomic(&link, b"picture").unwrap();
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(fs::read(dir.join("real/target.png")).unwrap(), b"picture");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_through_not_replaced() {
+        write_atomic(Path::new("/dev/null"), b"nothing").unwrap();
+        let kind = fs::symlink_metadata("/dev/null").unwrap().file_type();
+        assert!(!kind.is_file(), "/dev/null must stay a device");
     }
 
     #[test]
