@@ -300,7 +300,8 @@ pub fn tree_svg(tree: &PixelTree, scene: &Scene) -> String {
     }
     let rows = next_row.max(1.0);
     let columns = placed.iter().map(|p| p.column).max().unwrap_or(0) + 1;
-    let tree_w = (columns as f64 - 1.0) * COLUMN + NODE_W;
+    // Column 0 is the pixel itself, which is not drawn: depth 1 is the first column.
+    let tree_w = (columns as f64 - 2.0).max(0.0) * COLUMN + NODE_W;
     let tree_h = rows * ROW;
     // Wide enough for the legend even when the tree is small.
     let width = (MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN).max(1200.0);
@@ -711,10 +712,12 @@ fn slice_views(
         .iter()
         .map(|p| ray_drawing(p, scene, &plane, 3.0 * whole.side))
         .collect();
+    // Where a blocked shadow ray stops belongs to the close-up too.
+    near.extend(drawings.iter().filter_map(|d| d.mark.map(|(point, _)| point)));
     slice_view(svg, scene, &plane, &drawings, whole, (x0, y0), "whole");
     let mut used = SLICE;
-    let hits = placed.iter().filter(|p| p.node.hit.is_some()).count();
-    if hits >= 2 {
+    // A close-up as soon as something happens past the first hit (a shadow ray leaving it).
+    if near.len() >= 2 {
         let mut close = Window::around(&near);
         close.side = close.side.max(whole.side / 12.0);
         if close.side < whole.side * 0.6 {
@@ -788,7 +791,7 @@ fn slice_view(
                     let r = (sphere.radius * sphere.radius - h * h).sqrt() * scale;
                     let _ = writeln!(
                         svg,
-                        r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#3f3f46">{name}</text>"##,
+                        r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#3f3f46" class="halo">{name}</text>"##,
                         c(sx),
                         c(sy),
                         c(r),
@@ -799,7 +802,7 @@ fn slice_view(
                     let r = sphere.radius * scale;
                     let _ = writeln!(
                         svg,
-                        r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#a1a1aa">{name} (off the plane)</text>"##,
+                        r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#71717a" class="halo">{name} (off the plane)</text>"##,
                         c(sx),
                         c(sy),
                         c(r),
