@@ -607,3 +607,79 @@ fn every_pixel_of_every_scene_explains_to_its_colour() {
         }
     }
 }
+
+/// Every ray-tree figure in `lessons/images/` is what the command in its caption makes
+/// today, byte for byte: a caption `` `whitted trace SCENE --pixel X,Y ... --svg images/F.svg` ``
+/// is run in a scratch folder where `scenes/` is the shipped scenes, and every SVG that
+/// `whitted trace` draws has such a caption.
+#[test]
+fn every_ray_tree_figure_is_what_its_caption_makes() {
+    let folder = std::env::temp_dir().join(format!("whitted-figures-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(folder.join("images")).unwrap();
+    std::os::unix::fs::symlink(root().join("scenes"), folder.join("scenes")).unwrap();
+    let mut captioned = std::collections::BTreeSet::new();
+    let mut lessons: Vec<_> = ["lessons", "lessons/answers"]
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(root().join(dir)).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "md"))
+        .collect();
+    lessons.sort();
+    for full in lessons {
+        let text = std::fs::read_to_string(&full).unwrap();
+        let path = full.strip_prefix(root()).unwrap_or(&full);
+        for piece in text.split('`').skip(1).step_by(2) {
+            let Some(args) = piece.strip_prefix("whitted trace ") else {
+                continue;
+            };
+            let args: Vec<&str> = std::iter::once("trace")
+                .chain(args.split_whitespace())
+                .collect();
+            let Some(file) = args
+                .windows(2)
+                .find(|w| w[0] == "--svg")
+                .and_then(|w| w[1].strip_prefix("images/"))
+            else {
+                continue;
+            };
+            let run = whitted_cmd(&args, &folder);
+            assert!(
+                run.status.success(),
+                "{}: `{piece}` failed: {}",
+                path.display(),
+                String::from_utf8_lossy(&run.stderr)
+            );
+            let made = std::fs::read(folder.join("images").join(file)).unwrap();
+            let committed = std::fs::read(root().join("lessons/images").join(file))
+                .unwrap_or_else(|e| panic!("{}: images/{file}: {e}", path.display()));
+            assert!(
+                made == committed,
+                "{}: images/{file} is not what its caption makes today: from the repository's \
+                 folder, run `{}` with `--svg lessons/images/{file}`",
+                path.display(),
+                piece
+            );
+            captioned.insert(file.to_string());
+        }
+    }
+    // Every tree figure has its command beside it.
+    for entry in std::fs::read_dir(root().join("lessons/images")).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        if !name.ends_with(".svg") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        if text.contains("<title>Ray tree of pixel") {
+            assert!(
+                captioned.contains(&name),
+                "lessons/images/{name}: no lesson shows the command that made it"
+            );
+        }
+    }
+    // A viewing ray, a hit and a miss, a blocked and a lit shadow ray, a reflection chain,
+    // refraction in and out, a total internal reflection, a tree cut by both limits.
+    assert!(captioned.len() >= 9, "{} tree figures", captioned.len());
+    let _ = std::fs::remove_dir_all(&folder);
+}
