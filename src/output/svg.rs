@@ -36,6 +36,9 @@ const SLICE: f64 = 620.0;
 const MARGIN: f64 = 20.0;
 /// Height of the title and legend above both views.
 const HEADER: f64 = 126.0;
+/// Trees with more columns than this (the pixel's own column 0 included) get the scene
+/// slice below them instead of beside them.
+const STACK_DEPTH: usize = 4;
 
 /// The colour each kind of ray is drawn in.
 #[must_use]
@@ -303,21 +306,43 @@ pub fn tree_svg(tree: &PixelTree, scene: &Scene) -> String {
     // Column 0 is the pixel itself, which is not drawn: depth 1 is the first column.
     let tree_w = (columns as f64 - 2.0).max(0.0) * COLUMN + NODE_W;
     let tree_h = rows * ROW;
-    // Wide enough for the legend even when the tree is small.
-    let width = (MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN).max(1200.0);
     let top = HEADER + 24.0;
+    // A deep tree (four levels or more) puts the slice below it, the whole and the close-up
+    // side by side, so that the picture stays narrow enough to read when shown scaled down.
+    let stacked = columns > STACK_DEPTH;
+    // Wide enough for the legend even when the tree is small.
+    let width = if stacked {
+        (MARGIN + tree_w.max(2.0 * SLICE + 2.0 * MARGIN) + MARGIN).max(1200.0)
+    } else {
+        (MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN).max(1200.0)
+    };
 
     // View 2, drawn first to know its height: the scene slice.
-    let slice_x = MARGIN + tree_w + 2.0 * MARGIN;
+    let (slice_x, slice_y) = if stacked {
+        (MARGIN, top + tree_h + 44.0)
+    } else {
+        (MARGIN + tree_w + 2.0 * MARGIN, top)
+    };
     let mut slice = String::new();
     let _ = writeln!(
         slice,
         r##"<text x="{}" y="{}" font-size="13" font-weight="bold" fill="#111">The scene slice: the plane of the viewing ray and the camera's up vector</text>"##,
         c(slice_x),
-        c(HEADER + 8.0)
+        c(slice_y - 16.0)
     );
-    let slice_h = slice_views(&mut slice, tree, scene, &placed, slice_x, top);
-    let height = top + tree_h.max(slice_h) + MARGIN;
+    let slice_h = slice_views(
+        &mut slice,
+        tree,
+        scene,
+        &placed,
+        (slice_x, slice_y),
+        stacked,
+    );
+    let height = if stacked {
+        slice_y + slice_h + MARGIN
+    } else {
+        top + tree_h.max(slice_h) + MARGIN
+    };
 
     let mut svg = String::new();
     let _ = writeln!(
@@ -678,8 +703,8 @@ fn slice_views(
     tree: &PixelTree,
     scene: &Scene,
     placed: &[Placed<'_>],
-    x0: f64,
-    y0: f64,
+    (x0, y0): (f64, f64),
+    beside: bool,
 ) -> f64 {
     let d = tree
         .samples
@@ -713,7 +738,11 @@ fn slice_views(
         .map(|p| ray_drawing(p, scene, &plane, 3.0 * whole.side))
         .collect();
     // Where a blocked shadow ray stops belongs to the close-up too.
-    near.extend(drawings.iter().filter_map(|d| d.mark.map(|(point, _)| point)));
+    near.extend(
+        drawings
+            .iter()
+            .filter_map(|d| d.mark.map(|(point, _)| point)),
+    );
     slice_view(svg, scene, &plane, &drawings, whole, (x0, y0), "whole");
     let mut used = SLICE;
     // A close-up as soon as something happens past the first hit (a shadow ray leaving it).
@@ -721,15 +750,20 @@ fn slice_views(
         let mut close = Window::around(&near);
         close.side = close.side.max(whole.side / 12.0);
         if close.side < whole.side * 0.6 {
-            let y1 = y0 + SLICE + 44.0;
+            // Below the whole, or (when the slice is itself below a deep tree) beside it.
+            let (x1, y1, title_y) = if beside {
+                (x0 + SLICE + 2.0 * MARGIN, y0, y0 - 16.0)
+            } else {
+                (x0, y0 + SLICE + 44.0, y0 + SLICE + 34.0)
+            };
             let _ = writeln!(
                 svg,
                 r##"<text x="{}" y="{}" font-size="13" font-weight="bold" fill="#111">Close-up of the hits (×{})</text>"##,
-                c(x0),
-                c(y1 - 10.0),
+                c(x1),
+                c(title_y),
                 short((whole.side / close.side * 10.0).round() / 10.0)
             );
-            slice_view(svg, scene, &plane, &drawings, close, (x0, y1), "close");
+            slice_view(svg, scene, &plane, &drawings, close, (x1, y1), "close");
             used = y1 - y0 + SLICE;
         }
     }
