@@ -8,6 +8,10 @@
 //!    segment), the lights, the rays and the normals at their hits, scaled to fit.
 //!    Rays that leave the plane are drawn projected onto it.
 //!
+//! A tree of four levels or more gets the slice below it instead of beside it, so that the
+//! picture stays narrow. When the rays' hits crowd a small part of the slice, a close-up
+//! of them follows (below the whole, or beside it under a deep tree).
+//!
 //! Each ray has the same number (`#3`) in both views. Every number written is finite and
 //! every text is escaped for XML, so the file opens in any browser.
 
@@ -1193,6 +1197,58 @@ mod tests {
         assert_eq!(a.x, 0.0);
         let far = square.map(|v| v + Vec3::new(5.0, 0.0, 0.0));
         assert!(polygon_section(&plane, &far).is_none());
+    }
+
+    /// The `y` of the scene slice's heading and the lowest bottom of a node box.
+    fn slice_heading_and_lowest_box(svg: &str) -> (f64, f64) {
+        let number = |piece: &str, key: &str| -> f64 {
+            let start = piece.find(key).unwrap() + key.len();
+            let end = start + piece[start..].find('"').unwrap();
+            piece[start..end].parse().unwrap()
+        };
+        let heading = svg
+            .lines()
+            .find(|l| l.contains(">The scene slice:"))
+            .map(|l| number(l, " y=\""))
+            .unwrap();
+        let lowest = svg
+            .lines()
+            .filter(|l| l.starts_with("<g class=\"node"))
+            .map(|l| {
+                let rect = &l[l.find("<rect").unwrap()..];
+                number(rect, " y=\"") + number(rect, "height=\"")
+            })
+            .fold(f64::MIN, f64::max);
+        (heading, lowest)
+    }
+
+    fn lesson_svg(name: &str, x: u32, y: u32) -> String {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let scene = crate::scene::load(&path).unwrap();
+        let tracer = crate::tracer::Tracer::new(&scene);
+        tree_svg(&crate::render::trace_pixels(&tracer, &[(x, y)])[0], &scene)
+    }
+
+    #[test]
+    fn a_deep_tree_has_the_slice_below_it_and_a_shallow_one_beside_it() {
+        // Five levels: the slice comes after every box, and the picture is narrower than
+        // the tree and a slice side by side would be.
+        let deep = lesson_svg("scenes/lessons/08-recursion.json", 65, 61);
+        let (heading, lowest) = slice_heading_and_lowest_box(&deep);
+        assert!(heading > lowest, "{heading} <= {lowest}");
+        let tree_w = 4.0 * COLUMN + NODE_W;
+        let side_by_side = MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN;
+        let width = MARGIN + tree_w.max(2.0 * SLICE + 2.0 * MARGIN) + MARGIN;
+        assert!(width < side_by_side);
+        assert!(deep.starts_with(&format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}""#,
+            c(width)
+        )));
+        // Two levels: the slice is beside the tree, its heading level with the tree's.
+        let shallow = lesson_svg("scenes/lessons/02-sphere.json", 80, 60);
+        let (heading, lowest) = slice_heading_and_lowest_box(&shallow);
+        assert_eq!(heading, HEADER + 8.0);
+        assert!(heading < lowest);
     }
 
     #[test]
