@@ -1,4 +1,4 @@
-//! The ray tree as one self-contained SVG, two views side by side:
+//! The ray tree as one self-contained SVG, in two views:
 //!
 //! 1. the tree: one box per ray, coloured by kind, labelled with the object hit, `t`, the
 //!    weight and the outcome; edges from parent to child; a branch that was not traced is
@@ -325,7 +325,8 @@ pub fn tree_svg(tree: &PixelTree, scene: &Scene) -> String {
     let (slice_x, slice_y) = if stacked {
         (MARGIN, top + tree_h + 44.0)
     } else {
-        (MARGIN + tree_w + 2.0 * MARGIN, top)
+        // At the right edge: clear of the tree's heading when the tree is one box wide.
+        (width - MARGIN - SLICE, top)
     };
     let mut slice = String::new();
     let _ = writeln!(
