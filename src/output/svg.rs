@@ -813,6 +813,7 @@ fn slice_view(
         c(SLICE)
     );
     let _ = writeln!(svg, r#"<g id="slice-{id}" clip-path="url(#clip-{id})">"#);
+    let mut labels = Labels::default();
     // Objects: cross-sections first, so rays are drawn over them.
     for object in &scene.objects {
         let material = &scene.materials[object.material];
@@ -828,6 +829,8 @@ fn slice_view(
                 let (sx, sy) = to_screen(plane.project(sphere.center));
                 if h.abs() < sphere.radius {
                     let r = (sphere.radius * sphere.radius - h * h).sqrt() * scale;
+                    let ty =
+                        labels.place(sx, object.name.chars().count(), true, sy - r - 4.0, -13.0);
                     let _ = writeln!(
                         svg,
                         r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#3f3f46" class="halo">{name}</text>"##,
@@ -835,10 +838,12 @@ fn slice_view(
                         c(sy),
                         c(r),
                         c(sx),
-                        c(sy - r - 4.0)
+                        c(ty)
                     );
                 } else {
                     let r = sphere.radius * scale;
+                    let chars = object.name.chars().count() + " (off the plane)".len();
+                    let ty = labels.place(sx, chars, true, sy - r - 4.0, -13.0);
                     let _ = writeln!(
                         svg,
                         r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#71717a" class="halo">{name} (off the plane)</text>"##,
@@ -846,7 +851,7 @@ fn slice_view(
                         c(sy),
                         c(r),
                         c(sx),
-                        c(sy - r - 4.0)
+                        c(ty)
                     );
                 }
             }
@@ -981,6 +986,7 @@ fn slice_view(
         } else {
             format!("light {index}")
         };
+        let ty = labels.place(lx + 10.0, note.chars().count(), false, ly + 4.0, 13.0);
         let _ = writeln!(
             svg,
             r##"<circle cx="{}" cy="{}" r="7" fill="{}" stroke="#854d0e" stroke-width="1.5"/><text x="{}" y="{}" fill="#854d0e" class="halo">{}</text>"##,
@@ -988,7 +994,7 @@ fn slice_view(
             c(ly),
             rgb(light.color * 0.5 + Color::new(0.5, 0.45, 0.0)),
             c(lx + 10.0),
-            c(ly + 4.0),
+            c(ty),
             escape(&note)
         );
     }
@@ -1009,6 +1015,38 @@ fn slice_view(
         c(y0 + SLICE + 16.0),
         short(side)
     );
+}
+
+/// Labels already placed in one slice view, to keep new ones from covering them (two
+/// lights, or two off-plane spheres, that project to the same place).
+#[derive(Default)]
+struct Labels(Vec<(f64, f64, f64)>);
+
+impl Labels {
+    /// The baseline for a label of `chars` characters (11 px font) spanning from `x`
+    /// (`centred` about it or starting at it), moved by `step` pixels at a time from `y`
+    /// until it covers no earlier label.
+    fn place(&mut self, x: f64, chars: usize, centred: bool, y: f64, step: f64) -> f64 {
+        let w = 6.3 * chars as f64;
+        let (x0, x1) = if centred {
+            (x - w / 2.0, x + w / 2.0)
+        } else {
+            (x, x + w)
+        };
+        let mut y = y;
+        for _ in 0..32 {
+            let clear = self
+                .0
+                .iter()
+                .all(|&(a, b, ly)| b <= x0 || x1 <= a || (ly - y).abs() >= 12.0);
+            if clear {
+                break;
+            }
+            y += step;
+        }
+        self.0.push((x0, x1, y));
+        y
+    }
 }
 
 /// How one ray is drawn in the slice.
