@@ -1,4 +1,4 @@
-//! The ray tree as one self-contained SVG, two views side by side:
+//! The ray tree as one self-contained SVG, in two views:
 //!
 //! 1. the tree: one box per ray, coloured by kind, labelled with the object hit, `t`, the
 //!    weight and the outcome; edges from parent to child; a branch that was not traced is
@@ -7,6 +7,10 @@
 //!    vector, with the objects' cross-sections in it (a sphere's circle, a polygon's
 //!    segment), the lights, the rays and the normals at their hits, scaled to fit.
 //!    Rays that leave the plane are drawn projected onto it.
+//!
+//! A tree of four levels or more gets the slice below it instead of beside it, so that the
+//! picture stays narrow. When the rays' hits crowd a small part of the slice, a close-up
+//! of them follows (below the whole, or beside it under a deep tree).
 //!
 //! Each ray has the same number (`#3`) in both views. Every number written is finite and
 //! every text is escaped for XML, so the file opens in any browser.
@@ -36,6 +40,9 @@ const SLICE: f64 = 620.0;
 const MARGIN: f64 = 20.0;
 /// Height of the title and legend above both views.
 const HEADER: f64 = 126.0;
+/// Trees with more columns than this (the pixel's own column 0 included) get the scene
+/// slice below them instead of beside them.
+const STACK_DEPTH: usize = 4;
 
 /// The colour each kind of ray is drawn in.
 #[must_use]
@@ -300,23 +307,47 @@ pub fn tree_svg(tree: &PixelTree, scene: &Scene) -> String {
     }
     let rows = next_row.max(1.0);
     let columns = placed.iter().map(|p| p.column).max().unwrap_or(0) + 1;
-    let tree_w = (columns as f64 - 1.0) * COLUMN + NODE_W;
+    // Column 0 is the pixel itself, which is not drawn: depth 1 is the first column.
+    let tree_w = (columns as f64 - 2.0).max(0.0) * COLUMN + NODE_W;
     let tree_h = rows * ROW;
-    // Wide enough for the legend even when the tree is small.
-    let width = (MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN).max(1200.0);
     let top = HEADER + 24.0;
+    // A deep tree (four levels or more) puts the slice below it, the whole and the close-up
+    // side by side, so that the picture stays narrow enough to read when shown scaled down.
+    let stacked = columns > STACK_DEPTH;
+    // Wide enough for the legend even when the tree is small.
+    let width = if stacked {
+        (MARGIN + tree_w.max(2.0 * SLICE + 2.0 * MARGIN) + MARGIN).max(1200.0)
+    } else {
+        (MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN).max(1200.0)
+    };
 
     // View 2, drawn first to know its height: the scene slice.
-    let slice_x = MARGIN + tree_w + 2.0 * MARGIN;
+    let (slice_x, slice_y) = if stacked {
+        (MARGIN, top + tree_h + 44.0)
+    } else {
+        // At the right edge: clear of the tree's heading when the tree is one box wide.
+        (width - MARGIN - SLICE, top)
+    };
     let mut slice = String::new();
     let _ = writeln!(
         slice,
         r##"<text x="{}" y="{}" font-size="13" font-weight="bold" fill="#111">The scene slice: the plane of the viewing ray and the camera's up vector</text>"##,
         c(slice_x),
-        c(HEADER + 8.0)
+        c(slice_y - 16.0)
     );
-    let slice_h = slice_views(&mut slice, tree, scene, &placed, slice_x, top);
-    let height = top + tree_h.max(slice_h) + MARGIN;
+    let slice_h = slice_views(
+        &mut slice,
+        tree,
+        scene,
+        &placed,
+        (slice_x, slice_y),
+        stacked,
+    );
+    let height = if stacked {
+        slice_y + slice_h + MARGIN
+    } else {
+        top + tree_h.max(slice_h) + MARGIN
+    };
 
     let mut svg = String::new();
     let _ = writeln!(
@@ -677,8 +708,8 @@ fn slice_views(
     tree: &PixelTree,
     scene: &Scene,
     placed: &[Placed<'_>],
-    x0: f64,
-    y0: f64,
+    (x0, y0): (f64, f64),
+    beside: bool,
 ) -> f64 {
     let d = tree
         .samples
@@ -711,22 +742,33 @@ fn slice_views(
         .iter()
         .map(|p| ray_drawing(p, scene, &plane, 3.0 * whole.side))
         .collect();
+    // Where a blocked shadow ray stops belongs to the close-up too.
+    near.extend(
+        drawings
+            .iter()
+            .filter_map(|d| d.mark.map(|(point, _)| point)),
+    );
     slice_view(svg, scene, &plane, &drawings, whole, (x0, y0), "whole");
     let mut used = SLICE;
-    let hits = placed.iter().filter(|p| p.node.hit.is_some()).count();
-    if hits >= 2 {
+    // A close-up as soon as something happens past the first hit (a shadow ray leaving it).
+    if near.len() >= 2 {
         let mut close = Window::around(&near);
         close.side = close.side.max(whole.side / 12.0);
         if close.side < whole.side * 0.6 {
-            let y1 = y0 + SLICE + 44.0;
+            // Below the whole, or (when the slice is itself below a deep tree) beside it.
+            let (x1, y1, title_y) = if beside {
+                (x0 + SLICE + 2.0 * MARGIN, y0, y0 - 16.0)
+            } else {
+                (x0, y0 + SLICE + 44.0, y0 + SLICE + 34.0)
+            };
             let _ = writeln!(
                 svg,
                 r##"<text x="{}" y="{}" font-size="13" font-weight="bold" fill="#111">Close-up of the hits (×{})</text>"##,
-                c(x0),
-                c(y1 - 10.0),
+                c(x1),
+                c(title_y),
                 short((whole.side / close.side * 10.0).round() / 10.0)
             );
-            slice_view(svg, scene, &plane, &drawings, close, (x0, y1), "close");
+            slice_view(svg, scene, &plane, &drawings, close, (x1, y1), "close");
             used = y1 - y0 + SLICE;
         }
     }
@@ -771,6 +813,7 @@ fn slice_view(
         c(SLICE)
     );
     let _ = writeln!(svg, r#"<g id="slice-{id}" clip-path="url(#clip-{id})">"#);
+    let mut labels = Labels::default();
     // Objects: cross-sections first, so rays are drawn over them.
     for object in &scene.objects {
         let material = &scene.materials[object.material];
@@ -786,25 +829,29 @@ fn slice_view(
                 let (sx, sy) = to_screen(plane.project(sphere.center));
                 if h.abs() < sphere.radius {
                     let r = (sphere.radius * sphere.radius - h * h).sqrt() * scale;
+                    let ty =
+                        labels.place(sx, object.name.chars().count(), true, sy - r - 4.0, -13.0);
                     let _ = writeln!(
                         svg,
-                        r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#3f3f46">{name}</text>"##,
+                        r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#3f3f46" class="halo">{name}</text>"##,
                         c(sx),
                         c(sy),
                         c(r),
                         c(sx),
-                        c(sy - r - 4.0)
+                        c(ty)
                     );
                 } else {
                     let r = sphere.radius * scale;
+                    let chars = object.name.chars().count() + " (off the plane)".len();
+                    let ty = labels.place(sx, chars, true, sy - r - 4.0, -13.0);
                     let _ = writeln!(
                         svg,
-                        r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#a1a1aa">{name} (off the plane)</text>"##,
+                        r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle><text x="{}" y="{}" text-anchor="middle" fill="#71717a" class="halo">{name} (off the plane)</text>"##,
                         c(sx),
                         c(sy),
                         c(r),
                         c(sx),
-                        c(sy - r - 4.0)
+                        c(ty)
                     );
                 }
             }
@@ -939,6 +986,7 @@ fn slice_view(
         } else {
             format!("light {index}")
         };
+        let ty = labels.place(lx + 10.0, note.chars().count(), false, ly + 4.0, 13.0);
         let _ = writeln!(
             svg,
             r##"<circle cx="{}" cy="{}" r="7" fill="{}" stroke="#854d0e" stroke-width="1.5"/><text x="{}" y="{}" fill="#854d0e" class="halo">{}</text>"##,
@@ -946,7 +994,7 @@ fn slice_view(
             c(ly),
             rgb(light.color * 0.5 + Color::new(0.5, 0.45, 0.0)),
             c(lx + 10.0),
-            c(ly + 4.0),
+            c(ty),
             escape(&note)
         );
     }
@@ -967,6 +1015,38 @@ fn slice_view(
         c(y0 + SLICE + 16.0),
         short(side)
     );
+}
+
+/// Labels already placed in one slice view, to keep new ones from covering them (two
+/// lights, or two off-plane spheres, that project to the same place).
+#[derive(Default)]
+struct Labels(Vec<(f64, f64, f64)>);
+
+impl Labels {
+    /// The baseline for a label of `chars` characters (11 px font) spanning from `x`
+    /// (`centred` about it or starting at it), moved by `step` pixels at a time from `y`
+    /// until it covers no earlier label.
+    fn place(&mut self, x: f64, chars: usize, centred: bool, y: f64, step: f64) -> f64 {
+        let w = 6.3 * chars as f64;
+        let (x0, x1) = if centred {
+            (x - w / 2.0, x + w / 2.0)
+        } else {
+            (x, x + w)
+        };
+        let mut y = y;
+        for _ in 0..32 {
+            let clear = self
+                .0
+                .iter()
+                .all(|&(a, b, ly)| b <= x0 || x1 <= a || (ly - y).abs() >= 12.0);
+            if clear {
+                break;
+            }
+            y += step;
+        }
+        self.0.push((x0, x1, y));
+        y
+    }
 }
 
 /// How one ray is drawn in the slice.
@@ -1156,6 +1236,58 @@ mod tests {
         assert_eq!(a.x, 0.0);
         let far = square.map(|v| v + Vec3::new(5.0, 0.0, 0.0));
         assert!(polygon_section(&plane, &far).is_none());
+    }
+
+    /// The `y` of the scene slice's heading and the lowest bottom of a node box.
+    fn slice_heading_and_lowest_box(svg: &str) -> (f64, f64) {
+        let number = |piece: &str, key: &str| -> f64 {
+            let start = piece.find(key).unwrap() + key.len();
+            let end = start + piece[start..].find('"').unwrap();
+            piece[start..end].parse().unwrap()
+        };
+        let heading = svg
+            .lines()
+            .find(|l| l.contains(">The scene slice:"))
+            .map(|l| number(l, " y=\""))
+            .unwrap();
+        let lowest = svg
+            .lines()
+            .filter(|l| l.starts_with("<g class=\"node"))
+            .map(|l| {
+                let rect = &l[l.find("<rect").unwrap()..];
+                number(rect, " y=\"") + number(rect, "height=\"")
+            })
+            .fold(f64::MIN, f64::max);
+        (heading, lowest)
+    }
+
+    fn lesson_svg(name: &str, x: u32, y: u32) -> String {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let scene = crate::scene::load(&path).unwrap();
+        let tracer = crate::tracer::Tracer::new(&scene);
+        tree_svg(&crate::render::trace_pixels(&tracer, &[(x, y)])[0], &scene)
+    }
+
+    #[test]
+    fn a_deep_tree_has_the_slice_below_it_and_a_shallow_one_beside_it() {
+        // Five levels: the slice comes after every box, and the picture is narrower than
+        // the tree and a slice side by side would be.
+        let deep = lesson_svg("scenes/lessons/08-recursion.json", 65, 61);
+        let (heading, lowest) = slice_heading_and_lowest_box(&deep);
+        assert!(heading > lowest, "{heading} <= {lowest}");
+        let tree_w = 4.0 * COLUMN + NODE_W;
+        let side_by_side = MARGIN + tree_w + 2.0 * MARGIN + SLICE + MARGIN;
+        let width = MARGIN + tree_w.max(2.0 * SLICE + 2.0 * MARGIN) + MARGIN;
+        assert!(width < side_by_side);
+        assert!(deep.starts_with(&format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}""#,
+            c(width)
+        )));
+        // Two levels: the slice is beside the tree, its heading level with the tree's.
+        let shallow = lesson_svg("scenes/lessons/02-sphere.json", 80, 60);
+        let (heading, lowest) = slice_heading_and_lowest_box(&shallow);
+        assert_eq!(heading, HEADER + 8.0);
+        assert!(heading < lowest);
     }
 
     #[test]
