@@ -220,3 +220,55 @@ fn render_with_region_dumps_one_tree_per_line() {
     assert!(Path::new(&png).exists());
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_reader_that_stops_early_is_not_a_crash() {
+    use std::io::Read;
+    // `whitted trace ... | head -1`: the pipe closes after the first bytes.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args([
+            "trace",
+            "scenes/shadows.json",
+            "--pixel",
+            "160,120",
+            "--samples",
+            "16",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        !text(&out.stderr).contains("panicked"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn an_image_must_be_named_png_and_a_negative_pixel_is_explained() {
+    let dir = scratch("png");
+    let jpg = dir.join("a.jpg");
+    let out = whitted(&[
+        "render",
+        "scenes/lessons/02-sphere.json",
+        "-o",
+        jpg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("images are written as PNG; name the file with .png"));
+    assert!(!jpg.exists());
+    let out = whitted(&["trace", "scenes/lessons/02-sphere.json", "--pixel", "-1,10"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("\"-1,10\" is not a pixel"),
+        "{}",
+        text(&out.stderr)
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

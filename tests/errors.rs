@@ -229,7 +229,18 @@ fn a_repeated_vertex_is_named() {
         "polygon_repeated",
         bad_scene(
             "polygon-repeated",
-            "polygon-repeated.json:5:70: objects[0].polygon.vertices[2]: vertex 2 repeats"
+            "polygon-repeated.json:5:70: objects[0].polygon.vertices[2]: vertex 2 is the same point as vertex 1"
+        )
+    );
+}
+
+#[test]
+fn a_bow_tie_polygon_is_called_self_intersecting() {
+    snapshot!(
+        "polygon_bow_tie",
+        bad_scene(
+            "polygon-bow-tie",
+            "polygon-bow-tie.json:5:49: objects[0].polygon.vertices: the outline crosses itself (a bow-tie)"
         )
     );
 }
@@ -240,7 +251,7 @@ fn a_polygon_off_its_plane_is_rejected() {
         "polygon_not_planar",
         bad_scene(
             "polygon-not-planar",
-            "polygon-not-planar.json:5:81: objects[0].polygon.vertices[3]: vertex 3 is 2.388e-1 off the polygon's plane (at most 1.723e-6 allowed)"
+            "polygon-not-planar.json:5:81: objects[0].polygon.vertices[3]: vertex 3 is 5.000e-1 off the plane of vertices 0, 1 and 2 (at most 1.723e-6 allowed)"
         )
     );
 }

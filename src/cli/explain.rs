@@ -25,7 +25,7 @@ pub struct ExplainArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// The pixel to explain: X,Y from the top-left (0,0).
-    #[arg(long, value_parser = parse_pixel)]
+    #[arg(long, value_parser = parse_pixel, allow_hyphen_values = true)]
     pub pixel: (u32, u32),
     /// Only the steps of this stage (repeatable).
     #[arg(long, value_enum)]

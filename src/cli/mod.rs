@@ -313,6 +313,24 @@ pub fn parse_args() -> Cli {
     Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
 }
 
+/// Checks that an image output is named `.png`: the file is written as PNG whatever its
+/// name, so another ending would mislabel it.
+pub(crate) fn check_png(path: &std::path::Path, option: &str) -> Result<()> {
+    let is_png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    // Devices such as /dev/stdout have no ending and take the bytes as they are.
+    let is_device = path.starts_with("/dev");
+    if is_png || is_device {
+        Ok(())
+    } else {
+        Err(Error::Usage(format!(
+            "{option} {}: images are written as PNG; name the file with .png",
+            path.display()
+        )))
+    }
+}
+
 /// Prints `text` on standard output. A reader that went away (`whitted trace ... | head`)
 /// is not an error: what it did not read is simply not printed.
 pub(crate) fn print_stdout(text: &str) {

@@ -37,13 +37,13 @@ pub struct RenderArgs {
     #[arg(long)]
     pub srgb: bool,
     /// Also record the ray tree of this pixel (repeatable): X,Y from the top-left.
-    #[arg(long = "trace", value_parser = parse_pixel)]
+    #[arg(long = "trace", value_parser = parse_pixel, allow_hyphen_values = true)]
     pub trace: Vec<(u32, u32)>,
     /// Write the trees of the --trace pixels as JSON (an array) to this file.
     #[arg(long)]
     pub tree_json: Option<PathBuf>,
     /// Record the tree of every pixel in the rectangle X0,Y0,X1,Y1 (inclusive).
-    #[arg(long, value_parser = parse_region)]
+    #[arg(long, value_parser = parse_region, allow_hyphen_values = true)]
     pub trace_region: Option<(u32, u32, u32, u32)>,
     /// Write the --trace-region trees as JSON Lines (one pixel per line) to this file.
     #[arg(long)]
@@ -197,6 +197,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     for path in &outputs {
         super::check_not_the_scene(path, &args.scene.scene)?;
         output::atomic::check_writable(path)?;
+    }
+    super::check_png(&output, "-o")?;
+    if let Some(mark) = &args.mark {
+        super::check_png(mark, "--mark")?;
     }
     let loaded = Instant::now();
 

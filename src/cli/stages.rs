@@ -31,6 +31,7 @@ pub struct StagesArgs {
 pub fn run(args: &StagesArgs) -> Result<()> {
     let scene = args.scene.load()?;
     output::atomic::check_writable(&args.output)?;
+    super::check_png(&args.output, "-o")?;
     let tracer = args.scene.tracer(&scene);
     let options = RenderOptions {
         threads: args.threads,

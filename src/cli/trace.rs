@@ -17,7 +17,7 @@ pub struct TraceArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// The pixel to trace: X,Y from the top-left (0,0).
-    #[arg(long, value_parser = parse_pixel)]
+    #[arg(long, value_parser = parse_pixel, allow_hyphen_values = true)]
     pub pixel: (u32, u32),
     /// Write the tree as JSON to this file.
     #[arg(long)]

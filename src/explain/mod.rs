@@ -117,6 +117,18 @@ impl Explanation {
     }
 }
 
+/// A number inside a substituted formula: as [`num`], in parentheses when negative, so that
+/// `(−9.9999)²` and `+ (−0.2730)·x` read as the arithmetic they stand for.
+#[must_use]
+pub fn signed_term(x: f64) -> String {
+    let s = num(x);
+    if s.starts_with('-') {
+        format!("({s})")
+    } else {
+        s
+    }
+}
+
 /// A number as printed: four decimals, no negative zero.
 #[must_use]
 pub fn num(x: f64) -> String {
@@ -211,9 +223,9 @@ impl Walker<'_> {
                     "u = (2·sx / width − 1) · h · width/height",
                     format!(
                         "(2·{} / {} − 1) · {} · {}/{}",
-                        num(sx),
+                        signed_term(sx),
                         cam.width,
-                        num(h),
+                        signed_term(h),
                         cam.width,
                         cam.height
                     ),
@@ -222,7 +234,12 @@ impl Walker<'_> {
                 ),
                 calc(
                     "v = (1 − 2·sy / height) · h",
-                    format!("(1 − 2·{} / {}) · {}", num(sy), cam.height, num(h)),
+                    format!(
+                        "(1 − 2·{} / {}) · {}",
+                        signed_term(sy),
+                        cam.height,
+                        signed_term(h)
+                    ),
                     num(v),
                     vec![v],
                 ),
@@ -232,9 +249,9 @@ impl Walker<'_> {
                         "{} + {} + {}·{} + {}·{}",
                         vec3(cam.eye),
                         vec3(cam.forward),
-                        num(u),
+                        signed_term(u),
                         vec3(cam.right),
-                        num(v),
+                        signed_term(v),
                         vec3(cam.up)
                     ),
                     vec3(p),
@@ -316,7 +333,7 @@ impl Walker<'_> {
                 let point = e + h.t * d;
                 let mut calcs = vec![calc(
                     "p = e + t d",
-                    format!("{} + {}·{}", vec3(e), num(h.t), vec3(d)),
+                    format!("{} + {}·{}", vec3(e), signed_term(h.t), vec3(d)),
                     vec3(point),
                     values(point),
                 )];
@@ -334,14 +351,14 @@ impl Walker<'_> {
                             format!(
                                 "(({} − {})/{}, ({} − {})/{}, ({} − {})/{})",
                                 num(h.point.x),
-                                num(s.center.x),
-                                num(s.radius),
+                                signed_term(s.center.x),
+                                signed_term(s.radius),
                                 num(h.point.y),
-                                num(s.center.y),
-                                num(s.radius),
+                                signed_term(s.center.y),
+                                signed_term(s.radius),
                                 num(h.point.z),
-                                num(s.center.z),
-                                num(s.radius)
+                                signed_term(s.center.z),
+                                signed_term(s.radius)
                             ),
                             vec3(n),
                             values(n),
@@ -419,13 +436,13 @@ impl Walker<'_> {
             ),
             calc(
                 lines.next().unwrap_or(""),
-                format!("{} · {} − {}²", vec3(f), vec3(f), num(s.radius)),
+                format!("{} · {} − {}²", vec3(f), vec3(f), signed_term(s.radius)),
                 num(q.c),
                 vec![q.c],
             ),
             calc(
                 formula("sphere.discriminant").text,
-                format!("{}² − 4·{}", num(q.b), num(q.c)),
+                format!("{}² − 4·{}", signed_term(q.b), signed_term(q.c)),
                 num(disc),
                 vec![disc],
             ),
@@ -543,7 +560,7 @@ impl Walker<'_> {
                     vec3(p.vertices[0]),
                     vec3(e),
                     vec3(n),
-                    num(dn)
+                    signed_term(dn)
                 ),
                 num(t),
                 vec![t],
@@ -561,7 +578,7 @@ impl Walker<'_> {
                 let pt = e + t * d;
                 calcs.push(calc(
                     "pt = e + t d",
-                    format!("{} + {}·{}", vec3(e), num(t), vec3(d)),
+                    format!("{} + {}·{}", vec3(e), signed_term(t), vec3(d)),
                     vec3(pt),
                     values(pt),
                 ));
@@ -695,9 +712,9 @@ impl Walker<'_> {
                     format!(
                         "⌊{}/{}⌋ + ⌊{}/{}⌋ = {} + {} = {}",
                         num(uv.x),
-                        num(*size),
+                        signed_term(*size),
                         num(uv.y),
-                        num(*size),
+                        signed_term(*size),
                         a,
                         b,
                         a + b
@@ -764,7 +781,7 @@ impl Walker<'_> {
                 format!(
                     "{} · {} · {}",
                     vec3(scene.ambient),
-                    num(material.kd),
+                    signed_term(material.kd),
                     vec3(c)
                 ),
                 vec3(amb),
@@ -880,13 +897,13 @@ impl Walker<'_> {
                     vec![
                         calc(
                             fd.text,
-                            format!("{} · {} · {}", num(material.kd), vec3(c), num(nl)),
+                            format!("{} · {} · {}", num(material.kd), vec3(c), signed_term(nl)),
                             vec3(diff),
                             values(diff),
                         ),
                         calc(
                             "R = 2 (N · L) N − L,  V = −d",
-                            format!("2·{}·{} − {}", num(nl), vec3(n), vec3(l)),
+                            format!("2·{}·{} − {}", signed_term(nl), vec3(n), vec3(l)),
                             format!("R = {}, R · V = {}", vec3(r), num(rv)),
                             vec![r.x, r.y, r.z, rv],
                         ),
@@ -900,7 +917,7 @@ impl Walker<'_> {
                                 format!(
                                     "{} · {}^{}",
                                     num(material.specular),
-                                    num(rv),
+                                    signed_term(rv),
                                     num(material.shininess)
                                 )
                             },
@@ -914,7 +931,7 @@ impl Walker<'_> {
                                 num(s),
                                 vec3(light.color),
                                 vec3(diff),
-                                num(high)
+                                signed_term(high)
                             ),
                             vec3(term),
                             values(term),
@@ -965,9 +982,9 @@ impl Walker<'_> {
             ),
             Outcome::BelowMinWeight => format!(
                 "not traced: weight · {coefficient} = {} · {} = {} < MinWeight = {}",
-                num(parent_weight),
+                signed_term(parent_weight),
                 num(k),
-                num(child.weight),
+                signed_term(child.weight),
                 num(self.scene.min_weight)
             ),
             Outcome::TotalInternalReflection => "not traced: total internal reflection".to_string(),
@@ -1042,7 +1059,7 @@ impl Walker<'_> {
                 };
                 let mut calcs = vec![calc(
                     "weight' = weight · Ks",
-                    format!("{} · {}", num(node.weight), num(ks)),
+                    format!("{} · {}", num(node.weight), signed_term(ks)),
                     num(child.weight),
                     vec![child.weight],
                 )];
@@ -1120,9 +1137,9 @@ impl Walker<'_> {
                 format!(
                     "{} + {}·{} + {}·{}",
                     vec3(il),
-                    num(ks),
+                    signed_term(ks),
                     vec3(is),
-                    num(kt),
+                    signed_term(kt),
                     vec3(it)
                 ),
                 vec3(color),
@@ -1145,7 +1162,7 @@ impl Walker<'_> {
         let n = hit.normal;
         let mut calcs = vec![calc(
             "weight' = weight · Kt",
-            format!("{} · {}", num(node.weight), num(material.kt)),
+            format!("{} · {}", num(node.weight), signed_term(material.kt)),
             num(child.weight),
             vec![child.weight],
         )];
@@ -1177,7 +1194,7 @@ impl Walker<'_> {
                 num(snell.eta_i),
                 num(snell.eta_t),
                 num(snell.eta_i),
-                num(snell.eta_t)
+                signed_term(snell.eta_t)
             ),
             num(eta_r),
             vec![snell.eta_i, snell.eta_t, eta_r],
@@ -1191,7 +1208,7 @@ impl Walker<'_> {
         let fk = formula("refraction.radicand");
         calcs.push(calc(
             fk.text,
-            format!("1 − {}² (1 − {}²)", num(eta_r), num(cos_i)),
+            format!("1 − {}² (1 − {}²)", signed_term(eta_r), signed_term(cos_i)),
             num(k),
             vec![k],
         ));
@@ -1212,10 +1229,10 @@ impl Walker<'_> {
                 format!(
                     "[{}·{} − √{}] {} − {}·{}",
                     num(eta_r),
-                    num(cos_i),
+                    signed_term(cos_i),
                     num(k),
                     vec3(n),
-                    num(eta_r),
+                    signed_term(eta_r),
                     vec3(i)
                 ),
                 vec3(t),
@@ -1230,9 +1247,9 @@ impl Walker<'_> {
                 format!(
                     "{} · {} = {} · {}",
                     num(snell.eta_i),
-                    num(sin_i),
+                    signed_term(sin_i),
                     num(snell.eta_t),
-                    num(sin_t)
+                    signed_term(sin_t)
                 ),
                 format!("{} = {}", num(left), num(right)),
                 vec![left, right],

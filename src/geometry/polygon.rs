@@ -35,10 +35,18 @@ pub struct Polygon {
 pub enum PolygonError {
     /// Fewer than three vertices.
     TooFewVertices(usize),
-    /// Vertex `index` equals the one before it.
-    RepeatedVertex(usize),
+    /// Vertex `index` is the same point as its neighbour `same_as`.
+    RepeatedVertex {
+        /// The vertex.
+        index: usize,
+        /// The neighbour it repeats.
+        same_as: usize,
+    },
     /// The vertices are (nearly) collinear: the polygon has no area and no normal.
     Degenerate,
+    /// The vertices are not on one line, but the outline crosses itself (a bow-tie), so
+    /// its signed area, and with it the normal, vanishes.
+    SelfIntersecting,
     /// Vertex `index` lies off the plane of the others by `distance` (limit `limit`).
     NotPlanar {
         /// The vertex.
@@ -64,14 +72,20 @@ impl fmt::Display for PolygonError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::TooFewVertices(n) => write!(f, "a polygon needs at least 3 vertices, found {n}"),
-            Self::RepeatedVertex(i) => write!(f, "vertex {i} repeats the vertex before it"),
+            Self::RepeatedVertex { index, same_as } => {
+                write!(f, "vertex {index} is the same point as vertex {same_as}")
+            }
             Self::Degenerate => write!(f, "the vertices are collinear: the polygon has no area"),
+            Self::SelfIntersecting => write!(
+                f,
+                "the outline crosses itself (a bow-tie): its area cancels out and it has no normal"
+            ),
             Self::NotPlanar {
                 index,
                 distance,
                 limit,
             } => {
-                write!(f, "vertex {index} is {distance:.3e} off the polygon's plane (at most {limit:.3e} allowed)")
+                write!(f, "vertex {index} is {distance:.3e} off the plane of vertices 0, 1 and 2 (at most {limit:.3e} allowed)")
             }
             Self::NotConvex(i) => write!(
                 f,
@@ -115,8 +129,10 @@ impl Polygon {
             }
         }
         for i in 0..n {
-            if vertices[i] == vertices[(i + n - 1) % n] {
-                return Err(PolygonError::RepeatedVertex(i));
+            let before = (i + n - 1) % n;
+            if vertices[i] == vertices[before] {
+                let (index, same_as) = (i.max(before), i.min(before));
+                return Err(PolygonError::RepeatedVertex { index, same_as });
             }
         }
         let centroid = vertices.iter().copied().sum::<Vec3>() / n as f64;
@@ -130,20 +146,29 @@ impl Polygon {
         let twice_area = twice_area_normal.length();
         // Written so that a NaN area is rejected too.
         if twice_area.is_nan() || twice_area <= PLANARITY_TOLERANCE * extent * extent {
-            return Err(PolygonError::Degenerate);
+            return Err(if is_on_one_line(&vertices, extent) {
+                PolygonError::Degenerate
+            } else {
+                PolygonError::SelfIntersecting
+            });
         }
         let normal = twice_area_normal / twice_area;
         let limit = PLANARITY_TOLERANCE * extent;
-        // The vertex farthest from the plane is the one to name.
-        let (index, distance) = vertices
+        // Planarity is judged against the lecture's plane, through p0 with normal
+        // (p1 − p0) × (p2 − p0), so the vertex named is the first one off it; when the first
+        // three vertices are (nearly) on one line, against the plane of best fit.
+        let lecture = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]);
+        let (origin, plane_normal) = if lecture.length() > PLANARITY_TOLERANCE * extent * extent {
+            (vertices[0], lecture.normalize())
+        } else {
+            (centroid, normal)
+        };
+        let off_plane = vertices
             .iter()
-            .map(|v| (*v - centroid).dot(normal).abs())
+            .map(|v| (*v - origin).dot(plane_normal).abs())
             .enumerate()
-            .fold(
-                (0, 0.0),
-                |best, (i, d)| if d > best.1 { (i, d) } else { best },
-            );
-        if distance > limit {
+            .find(|&(_, distance)| distance > limit);
+        if let Some((index, distance)) = off_plane {
             return Err(PolygonError::NotPlanar {
                 index,
                 distance,
@@ -185,6 +210,23 @@ impl Polygon {
     pub fn fan_len(&self) -> usize {
         self.vertices.len() - 2
     }
+}
+
+/// True when every vertex lies within the tolerance of the line through the first vertex
+/// and the vertex farthest from it: a polygon without area because it is a segment.
+fn is_on_one_line(vertices: &[Vec3], extent: f64) -> bool {
+    let first = vertices[0];
+    let far = vertices
+        .iter()
+        .copied()
+        .max_by(|a, b| (*a - first).length().total_cmp(&(*b - first).length()))
+        .unwrap_or(first);
+    let Some(direction) = (far - first).try_normalize() else {
+        return true;
+    };
+    vertices
+        .iter()
+        .all(|v| (*v - first).cross(direction).length() <= PLANARITY_TOLERANCE * extent)
 }
 
 /// Where a ray hits a triangle: the distance and the barycentric coordinates of the point.
@@ -495,7 +537,15 @@ mod tests {
         );
         assert_eq!(
             Polygon::new(vec![v(0., 0., 0.), v(0., 0., 0.), v(1., 1., 0.)], None),
-            Err(PolygonError::RepeatedVertex(1))
+            Err(PolygonError::RepeatedVertex {
+                index: 1,
+                same_as: 0
+            })
+        );
+        let bow_tie = vec![v(0., 0., 0.), v(1., 1., 0.), v(1., 0., 0.), v(0., 1., 0.)];
+        assert_eq!(
+            Polygon::new(bow_tie, None),
+            Err(PolygonError::SelfIntersecting)
         );
         let dart = vec![v(0., 0., 0.), v(2., 0., 0.), v(1., 0.5, 0.), v(1., 2., 0.)];
         assert_eq!(Polygon::new(dart, None), Err(PolygonError::NotConvex(2)));

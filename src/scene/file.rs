@@ -562,6 +562,11 @@ fn build(
                     numbers(&c.look_at)
                 ),
             );
+        } else if c.up == [0.0; 3] {
+            check.fail(
+                "camera.up",
+                "is [0, 0, 0]; expected a vector pointing to the top of the image, e.g. [0, 1, 0]",
+            );
         } else {
             check.fail(
                 "camera.up",
@@ -820,21 +825,26 @@ fn build_polygon(p: &PolygonFile, at: &str, check: &mut Checker) -> Option<Shape
         Ok(polygon) => Some(Shape::Polygon(polygon)),
         Err(why) => {
             let vertex = match why {
-                PolygonError::RepeatedVertex(k)
+                PolygonError::RepeatedVertex { index: k, .. }
                 | PolygonError::NotConvex(k)
                 | PolygonError::NotPlanar { index: k, .. } => {
                     format!("{at}.polygon.vertices[{k}]")
                 }
                 PolygonError::UvCount { .. } => format!("{at}.polygon.uv"),
-                PolygonError::TooFewVertices(_) | PolygonError::Degenerate => {
+                PolygonError::TooFewVertices(_)
+                | PolygonError::Degenerate
+                | PolygonError::SelfIntersecting => {
                     format!("{at}.polygon.vertices")
                 }
             };
             let hint = match why {
                 PolygonError::NotConvex(_) => {
-                    "; list the vertices counter-clockwise around a convex outline, or split it"
+                    "; list the vertices in order around a convex outline, or split it into convex polygons"
                 }
-                PolygonError::Degenerate | PolygonError::RepeatedVertex(_) => {
+                PolygonError::SelfIntersecting => {
+                    "; list the vertices in order around the outline"
+                }
+                PolygonError::Degenerate | PolygonError::RepeatedVertex { .. } => {
                     "; a polygon needs at least 3 distinct vertices that are not on one line"
                 }
                 _ => "",
@@ -895,7 +905,10 @@ fn build_texture(
                 Err(err) => {
                     check.fail(
                         format!("{at}.image.path"),
-                        format!("cannot load \"{}\": {err}", full.display()),
+                        format!(
+                            "cannot load \"{}\" (the path is relative to the scene's folder): {err}",
+                            full.display()
+                        ),
                     );
                     None
                 }
