@@ -45,12 +45,14 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     let tracer = args.scene.tracer(&scene);
     let trees = trace_pixels(&tracer, &[args.pixel]);
     let explanation = explain(&tracer, &trees[0]).only(&args.stage);
-    let text = match args.format {
+    let mut text = match args.format {
         Format::Text => to_text(&explanation),
         Format::Markdown => to_markdown(&explanation),
         Format::Json => to_json(&explanation)?,
     };
-    // A closed pipe (`| head`) is not an error worth a panic.
+    if args.format == Format::Text && !args.stage.is_empty() && explanation.steps.is_empty() {
+        text.push_str("\n(this pixel's rays have no step of the stages asked for)\n");
+    }
     super::print_stdout(&text);
     Ok(())
 }

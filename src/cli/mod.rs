@@ -68,7 +68,7 @@ pub enum Command {
     ///
     /// Example: whitted stages scenes/whitted-1980.json -o stages.png
     Stages(stages::StagesArgs),
-    /// Run the numerical hard cases with naive and robust kernels and print the failures.
+    /// Run the numerical hard cases with naive and robust kernels and count the failures.
     ///
     /// Example: whitted robustness --quick
     Robustness(robustness::RobustnessArgs),
