@@ -187,6 +187,12 @@ const PINS: &[Pin] = &[
         properties: &[ThroughGlass],
     },
     Pin {
+        scene: "scenes/lessons/07-eye-in-glass.json",
+        pixel: (47, 30),
+        samples: 1,
+        properties: &[TotalInternalReflection],
+    },
+    Pin {
         scene: "scenes/lessons/07-glass-cube.json",
         pixel: (40, 10),
         samples: 1,
