@@ -235,6 +235,14 @@ fn a_repeated_vertex_is_named() {
 }
 
 #[test]
+fn a_trailing_comma_is_pointed_at() {
+    snapshot!(
+        "trailing_comma",
+        bad_scene("trailing-comma", "trailing-comma.json:5:70: trailing comma")
+    );
+}
+
+#[test]
 fn a_bow_tie_polygon_is_called_self_intersecting() {
     snapshot!(
         "polygon_bow_tie",

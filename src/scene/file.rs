@@ -287,6 +287,11 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
         // At the end of the file, point just past its last character.
         let offset = if err.is_eof() {
             text.trim_end().len()
+        } else if raw == "trailing comma" {
+            // The parser stops at the `}` or `]` after the comma; the comma is the mistake.
+            text.get(..parser_offset)
+                .and_then(|before| before.rfind(','))
+                .unwrap_or(parser_offset)
         } else {
             parser_offset
         };
