@@ -416,6 +416,17 @@ pub struct CostReport {
     pub heat_maps: Vec<HeatMap>,
 }
 
+impl CostReport {
+    /// The settings measured on one axis, in sweep order.
+    #[must_use]
+    pub fn rows(&self, axis: Axis) -> Vec<&Measurement> {
+        self.settings
+            .iter()
+            .filter(|m| m.setting.axis == axis)
+            .collect()
+    }
+}
+
 /// A heat map file: which setting it shows.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HeatMap {
@@ -791,11 +802,7 @@ pub fn table_text(report: &CostReport) -> String {
         "whole"
     );
     for axis in Axis::ALL {
-        let rows: Vec<&Measurement> = report
-            .settings
-            .iter()
-            .filter(|m| m.setting.axis == axis)
-            .collect();
+        let rows = report.rows(axis);
         if rows.is_empty() {
             continue;
         }
@@ -971,11 +978,7 @@ pub fn plot_svg(report: &CostReport) -> Result<String> {
             .map_err(|e| fail(e.to_string()))?;
         let panels = body.split_evenly((2, 3));
         for (panel, axis) in panels.iter().zip(Axis::ALL) {
-            let rows: Vec<&Measurement> = report
-                .settings
-                .iter()
-                .filter(|m| m.setting.axis == axis)
-                .collect();
+            let rows = report.rows(axis);
             if rows.is_empty() {
                 continue;
             }

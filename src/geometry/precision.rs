@@ -123,21 +123,6 @@ pub fn intersect_sphere_naive_f32(
         .find(|&t| t > t_min && t < t_max)
 }
 
-fn max_axis_f32(v: Vec3f) -> usize {
-    let a = v.abs();
-    if a.x > a.y {
-        if a.x > a.z {
-            0
-        } else {
-            2
-        }
-    } else if a.y > a.z {
-        1
-    } else {
-        2
-    }
-}
-
 fn permute_f32(v: Vec3f, x: usize, y: usize, z: usize) -> Vec3f {
     Vec3f::new(v[x], v[y], v[z])
 }
@@ -157,7 +142,8 @@ pub fn intersect_triangle_f32(
     t_max: f64,
 ) -> Option<(f64, [f64; 3])> {
     let (origin, direction) = ray_f32(ray);
-    let kz = max_axis_f32(direction);
+    // f32 to f64 is exact, so the f64 helper picks the same axis.
+    let kz = crate::math::max_axis(direction.as_dvec3());
     let kx = (kz + 1) % 3;
     let ky = (kx + 1) % 3;
     let d = permute_f32(direction, kx, ky, kz);
