@@ -139,6 +139,51 @@ fn four(c: &Value) -> String {
     format!("({})", v.join(", "))
 }
 
+/// A wait that starts before the page is ready counts the page's errors as "not yet":
+/// right after a navigation `window.whitted` is not defined, and reading it throws.
+#[test]
+fn a_wait_treats_a_page_that_is_not_ready_as_not_ready() {
+    let dir = scratch("browser-wait");
+    let server = Served::start(Path::new("scenes/lessons/02-sphere.json"), &[]);
+    let driver = Driver::start();
+    let session = driver.session(&dir.join("profile"), 800, 600);
+
+    // What the script reads is defined 300 ms after the wait has started.
+    session.goto("about:blank");
+    session.execute(
+        "setTimeout(() => { window.later = { ready: 'yes' }; }, 300)",
+        json!([]),
+    );
+    let value = session.wait_for("window.later", "return window.later.ready", LONG);
+    assert_eq!(value, json!("yes"));
+
+    // A navigation still in flight when the wait starts: the old page, then none, then
+    // the page before its scripts have run.
+    session.execute(
+        "setTimeout(() => { window.location.href = arguments[0]; }, 0)",
+        json!([server.url]),
+    );
+    wait_rendered(&session, &server);
+
+    // At the deadline the wait fails and says what it last saw.
+    let failed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        session.wait_for(
+            "something never defined",
+            "return window.never.defined",
+            Duration::from_millis(300),
+        )
+    }));
+    let message = failed.expect_err("the wait fails at its deadline");
+    let message = message
+        .downcast_ref::<String>()
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        message.contains("something never defined") && message.contains("threw") && message.contains("never"),
+        "{message}"
+    );
+}
+
 #[test]
 fn the_page_debugs_a_glass_pixel_and_answers_fast_on_every_shipped_scene() {
     let dir = scratch("browser");

@@ -114,18 +114,23 @@ pub struct Session<'d> {
 
 impl Session<'_> {
     fn command(&self, method: &str, path: &str, body: Option<Value>) -> Value {
+        self.try_command(method, path, body)
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// A WebDriver command; its failure (no answer, or an answer other than 200) as a
+    /// message instead of a panic.
+    fn try_command(&self, method: &str, path: &str, body: Option<Value>) -> Result<Value, String> {
         let body = body.map(|b| b.to_string());
         let path = format!("/session/{}{path}", self.id);
         let answer = try_request(&self.driver.addr, method, &path, body.as_deref(), &[])
-            .unwrap_or_else(|e| panic!("{method} {path}: {e}"));
+            .map_err(|e| format!("{method} {path}: {e}"))?;
         let value = answer.json()["value"].clone();
-        assert!(
-            answer.status == 200,
-            "{method} {path}: {} {}",
-            answer.status,
-            value
-        );
-        value
+        if answer.status == 200 {
+            Ok(value)
+        } else {
+            Err(format!("{method} {path}: {} {value}", answer.status))
+        }
     }
 
     /// Opens `url`.
@@ -143,23 +148,40 @@ impl Session<'_> {
     }
 
     /// Waits until `script` returns something truthy, and returns it.
+    ///
+    /// A page that is not ready counts as "not yet", never as a failure: a script that
+    /// throws (`window.whitted` not defined yet, right after a navigation) or a command
+    /// the browser refuses while it loads the page is tried again. Only the deadline
+    /// fails the wait, with the last thing the script returned or threw and what the page
+    /// shows.
     pub fn wait_for(&self, what: &str, script: &str, timeout: Duration) -> Value {
+        let guarded = guard_script(script);
         let start = Instant::now();
         loop {
-            let value = self.execute(script, json!([]));
-            let truthy = !matches!(&value, Value::Null | Value::Bool(false))
-                && value != json!(0)
-                && value != json!("");
-            if truthy {
-                return value;
-            }
+            let last = match self.try_command(
+                "POST",
+                "/execute/sync",
+                Some(json!({"script": guarded, "args": []})),
+            ) {
+                Ok(value) => match value.get(NOT_READY) {
+                    Some(thrown) => format!("the script threw {thrown}"),
+                    None if truthy(&value) => return value,
+                    None => format!("the script returned {value}"),
+                },
+                Err(refused) => format!("the browser refused the script: {refused}"),
+            };
             if start.elapsed() > timeout {
-                let page = self.execute(
-                    "return [document.body ? document.body.innerText.slice(0, 1500) : '',
-                             JSON.stringify(window.whitted || null).slice(0, 1500)]",
-                    json!([]),
+                let page = self
+                    .try_command(
+                        "POST",
+                        "/execute/sync",
+                        Some(json!({"script": "return [document.body ? document.body.innerText.slice(0, 1500) : '',
+                             JSON.stringify(window.whitted || null).slice(0, 1500)]", "args": []})),
+                    )
+                    .unwrap_or_else(|e| Value::String(e));
+                panic!(
+                    "timed out after {timeout:?} waiting for {what}; last, {last}; the page shows {page}"
                 );
-                panic!("timed out waiting for {what}; the page shows {page}");
             }
             std::thread::sleep(Duration::from_millis(10));
         }
@@ -251,6 +273,25 @@ impl Drop for Session<'_> {
         let path = format!("/session/{}", self.id);
         let _ = try_request(&self.driver.addr, "DELETE", &path, None, &[]);
     }
+}
+
+/// The key under which a guarded script reports what it threw.
+const NOT_READY: &str = "whitted-wait-not-ready";
+
+/// `script` (a function body that may `return`) wrapped so that an exception comes back
+/// as `{NOT_READY: message}` instead of failing the WebDriver command.
+fn guard_script(script: &str) -> String {
+    format!(
+        "try {{ return (function () {{ {script}\n }}).call(this); }} \
+         catch (e) {{ return {{ '{NOT_READY}': String(e && e.message || e) }}; }}"
+    )
+}
+
+/// JavaScript's truthiness of a returned value, as far as JSON shows it.
+fn truthy(value: &Value) -> bool {
+    !matches!(value, Value::Null | Value::Bool(false))
+        && value != &json!(0)
+        && value != &json!("")
 }
 
 /// Decodes standard base64.
