@@ -2,11 +2,13 @@
 //! headless Chromium. It checks what a student does with it (the render, a click on a
 //! glass pixel, the steps of one ray, the depth view and a settings change, a bad edit of
 //! the scene and its fix, the compare view), against the command line's own output, and
-//! measures how fast a click shows its tree on every shipped scene. Screenshots of each
+//! that every shipped scene opens and answers a click. Screenshots of each
 //! state go to `target/browser/`.
 //!
 //! The test fails, never skips, when Chromium or chromedriver is missing.
 
+#[path = "support/page.rs"]
+mod page;
 mod support;
 #[path = "support/webdriver.rs"]
 mod webdriver;
@@ -14,11 +16,10 @@ mod webdriver;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use page::{click_pixel, no_console_errors, wait_rendered, LONG};
 use serde_json::{json, Value};
 use support::{scratch, whitted, Served};
 use webdriver::{screenshot_dir, Driver, Session};
-
-const LONG: Duration = Duration::from_secs(30);
 
 /// Saves a screenshot and checks that it shows something (many colours, not one).
 fn shot(session: &Session<'_>, name: &str, element: Option<&str>) -> PathBuf {
@@ -45,60 +46,6 @@ fn shot(session: &Session<'_>, name: &str, element: Option<&str>) -> PathBuf {
     let path = screenshot_dir().join(format!("{name}.png"));
     std::fs::write(&path, &png).expect("the screenshot is written");
     path
-}
-
-/// No errors in the page or the browser's console so far.
-fn no_console_errors(session: &Session<'_>, when: &str) {
-    let errors = session.execute("return window.whitted.errors", json!([]));
-    assert_eq!(errors, json!([]), "{when}: errors in the page");
-    let severe: Vec<Value> = session
-        .console()
-        .into_iter()
-        .filter(|m| m["level"] == "SEVERE")
-        .collect();
-    assert!(severe.is_empty(), "{when}: console errors {severe:?}");
-}
-
-/// Clicks pixel `(x, y)` of the image with the mouse and waits for its tree and steps;
-/// returns the page's click-to-tree time in milliseconds.
-fn click_pixel(session: &Session<'_>, x: u32, y: u32) -> f64 {
-    let canvas = session.find("#image-0");
-    let rect = session.execute(
-        "const c = document.getElementById('image-0'); const r = c.getBoundingClientRect();
-         return [r.width, r.height, c.width, c.height, window.whitted.timings.clickToTree.length];",
-        json!([]),
-    );
-    let f = |i: usize| rect[i].as_f64().unwrap();
-    let (w, h, cw, ch) = (f(0), f(1), f(2), f(3));
-    let before = rect[4].as_u64().unwrap();
-    let dx = ((f64::from(x) + 0.5) * w / cw - w / 2.0).round() as i64;
-    let dy = ((f64::from(y) + 0.5) * h / ch - h / 2.0).round() as i64;
-    session.click_at(&canvas, dx, dy);
-    let ms = session.wait_for(
-        "the tree and steps of the clicked pixel",
-        &format!(
-            "const t = window.whitted.timings.clickToTree;
-             return t.length > {before} && t[t.length - 1].ms"
-        ),
-        LONG,
-    );
-    let pixel = session.execute("return window.whitted.pixel", json!([]));
-    assert_eq!(
-        pixel,
-        json!([x, y]),
-        "the click landed on the pixel aimed at"
-    );
-    ms.as_f64().unwrap()
-}
-
-/// Waits until the page has drawn a finished render of the server's current scene.
-fn wait_rendered(session: &Session<'_>, server: &Served) {
-    let version = server.get("/api/status").json()["version"].clone();
-    session.wait_for(
-        "a finished render",
-        &format!("const r = window.whitted.rendered; return r && r.version === {version} && window.whitted.version === {version}"),
-        LONG,
-    );
 }
 
 fn count_nodes(tree: &Value) -> usize {
@@ -179,13 +126,15 @@ fn a_wait_treats_a_page_that_is_not_ready_as_not_ready() {
         .cloned()
         .unwrap_or_default();
     assert!(
-        message.contains("something never defined") && message.contains("threw") && message.contains("never"),
+        message.contains("something never defined")
+            && message.contains("the script threw")
+            && message.contains("reading 'defined'"),
         "{message}"
     );
 }
 
 #[test]
-fn the_page_debugs_a_glass_pixel_and_answers_fast_on_every_shipped_scene() {
+fn the_page_debugs_a_glass_pixel_and_opens_every_shipped_scene() {
     let dir = scratch("browser");
     let scene = dir.join("glass-cube.json");
     let good = std::fs::read_to_string("scenes/glass-cube.json").unwrap();
@@ -399,57 +348,19 @@ fn the_page_debugs_a_glass_pixel_and_answers_fast_on_every_shipped_scene() {
     assert!(Path::new(&screenshot_dir()).join("2-tree.png").exists());
 }
 
-/// Every shipped scene: the first render and a click on its costliest pixel (the one with
-/// the most rays) within the page, best of three clicks.
+/// Every shipped scene opens in the page, and a click on its costliest pixel (the one
+/// with the most rays) shows that pixel's tree. How fast is measured, not asserted, here
+/// (the page's speed targets are in `benches/page.rs`): a test that times itself fails
+/// when another build loads the machine.
 fn every_shipped_scene(session: &Session<'_>) {
-    let mut scenes: Vec<PathBuf> = ["scenes", "scenes/lessons", "scenes/hard"]
-        .iter()
-        .flat_map(|d| std::fs::read_dir(d).unwrap().map(|e| e.unwrap().path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    scenes.sort();
-    let mut worst_click = 0.0_f64;
-    let mut worst_render = 0.0_f64;
-    println!("scene                                   first render  render   pixel        rays  click-to-tree");
-    for path in &scenes {
-        let server = Served::start(path, &[]);
-        session.goto(&server.url);
-        wait_rendered(session, &server);
-        let timings = session.execute("return window.whitted.timings", json!([]));
-        let (shown, rendered) = (
-            timings["firstRender"].as_f64().unwrap(),
-            timings["firstRenderServer"].as_f64().unwrap(),
+    let timings = page::open_every_scene(session);
+    assert_eq!(timings.len(), page::shipped_scenes().len());
+    for t in &timings {
+        assert!(
+            t.rays > 0,
+            "{}: its costliest pixel has rays",
+            t.scene.display()
         );
-        let legend = server.get("/api/legend?kind=rays").json();
-        let at = &legend["scale"]["max_at"];
-        let (x, y) = (
-            at[0].as_u64().unwrap() as u32,
-            at[1].as_u64().unwrap() as u32,
-        );
-        let best = (0..3)
-            .map(|_| click_pixel(session, x, y))
-            .fold(f64::INFINITY, f64::min);
-        println!(
-            "{:<40} {shown:>8.0} ms {rendered:>6.0} ms  ({x:>3}, {y:>3}) {:>6}  {best:>8.1} ms",
-            path.display(),
-            legend["scale"]["max"]
-        );
-        worst_click = worst_click.max(best);
-        worst_render = worst_render.max(shown);
-        no_console_errors(session, &path.display().to_string());
-        // Leave the page before its server stops, so that it does not poll a closed port.
-        session.goto("about:blank");
-        session.console();
+        assert!(t.click_ms.is_finite() && t.first_render_ms.is_finite());
     }
-    println!(
-        "slowest click-to-tree {worst_click:.1} ms, slowest first render {worst_render:.0} ms"
-    );
-    assert!(
-        worst_click < 100.0,
-        "a click shows its tree within 100 ms: {worst_click:.1} ms"
-    );
-    assert!(
-        worst_render < 1000.0,
-        "the first render appears within 1 s: {worst_render:.0} ms"
-    );
 }

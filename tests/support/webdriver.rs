@@ -289,9 +289,7 @@ fn guard_script(script: &str) -> String {
 
 /// JavaScript's truthiness of a returned value, as far as JSON shows it.
 fn truthy(value: &Value) -> bool {
-    !matches!(value, Value::Null | Value::Bool(false))
-        && value != &json!(0)
-        && value != &json!("")
+    !matches!(value, Value::Null | Value::Bool(false)) && value != &json!(0) && value != &json!("")
 }
 
 /// Decodes standard base64.
