@@ -14,14 +14,14 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion};
 use whitted::geometry::{self, precision, KernelChoice, Polygon, Sphere};
-use whitted::math::Vec3;
-use whitted::ray::Ray;
-use whitted::recorder::NoRecorder;
-use whitted::reflection::reflect;
-use whitted::refraction::refract;
-use whitted::render::{render, RenderOptions};
-use whitted::sampling::Sampling;
-use whitted::shadow::transmittance;
+use whitted::ground::math::Vec3;
+use whitted::ground::ray::Ray;
+use whitted::record::recorder::NoRecorder;
+use whitted::stages::reflection::reflect;
+use whitted::stages::refraction::refract;
+use whitted::stages::sampling::Sampling;
+use whitted::stages::shadow::transmittance;
+use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Tracer};
 
 fn root() -> &'static Path {
@@ -136,8 +136,8 @@ fn renders(c: &mut Criterion, plan: &mut Plan) {
         (
             "adaptive",
             Sampling::Adaptive {
-                threshold: whitted::sampling::DEFAULT_ADAPTIVE_THRESHOLD,
-                depth: whitted::sampling::DEFAULT_ADAPTIVE_DEPTH,
+                threshold: whitted::stages::sampling::DEFAULT_ADAPTIVE_THRESHOLD,
+                depth: whitted::stages::sampling::DEFAULT_ADAPTIVE_DEPTH,
             },
             KernelChoice::Robust,
         ),

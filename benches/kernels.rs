@@ -14,11 +14,11 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput};
 use whitted::geometry::{KernelChoice, Polygon, Shape, Sphere};
-use whitted::math::Vec3;
-use whitted::ray::Ray;
-use whitted::recorder::NoRecorder;
-use whitted::render::{render, RenderOptions};
-use whitted::robustness::Rng;
+use whitted::ground::math::Vec3;
+use whitted::ground::ray::Ray;
+use whitted::ground::rng::Rng;
+use whitted::record::recorder::NoRecorder;
+use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Tracer};
 
 const VARIANTS: [(&str, KernelChoice); 2] = [
@@ -104,7 +104,8 @@ fn bench_spawn(c: &mut Criterion) -> usize {
                 let mut rehits = 0;
                 for (ray, hit) in &hits {
                     let surface = sphere.surface_point(ray, hit);
-                    let w = whitted::reflection::reflect(ray.direction, surface.outward_normal);
+                    let w =
+                        whitted::stages::reflection::reflect(ray.direction, surface.outward_normal);
                     let spawned = Ray::new(surface.spawn_origin(w, kernels), w);
                     rehits += usize::from(
                         sphere

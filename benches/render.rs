@@ -14,11 +14,11 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, Criterion};
-use whitted::math::Color;
-use whitted::recorder::{HitRecord, MergeRecorder, Outcome, RayStart, Recorder};
-use whitted::render::{render, RenderOptions};
-use whitted::sampling::Sampling;
-use whitted::stats::Stats;
+use whitted::ground::math::Color;
+use whitted::record::recorder::{HitRecord, MergeRecorder, Outcome, RayStart, Recorder};
+use whitted::record::stats::Stats;
+use whitted::stages::sampling::Sampling;
+use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, NoRecorder, Scene, Tracer, TreeRecorder};
 
 /// A recorder that does nothing, behind calls the compiler may not remove.

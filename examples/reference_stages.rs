@@ -7,7 +7,7 @@
 use std::process::ExitCode;
 
 use whitted::coursework::Assignment;
-use whitted::kernels::Robust;
+use whitted::stages::kernels::Robust;
 
 fn main() -> ExitCode {
     whitted::coursework::main(Assignment::Refraction, &Robust)

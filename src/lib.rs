@@ -3,20 +3,36 @@
 //! ```text
 //! for each pixel, a viewing ray from the eye through the pixel:
 //!   trace(ray, weight):
-//!     find the closest hit P                          geometry::{sphere, polygon}
+//!     find the closest hit P                          geometry, search
 //!     none: the background                            (termination 1, 2)
-//!     Il = ambient + Σ lights reached by a shadow ray  shading, shadow
-//!     Is = trace(reflected ray, weight·Ks)            reflection
-//!     It = trace(refracted ray, weight·Kt)            refraction (or total internal reflection)
+//!     Il = ambient + Σ lights reached by a shadow ray  stages::{shading, shadow}
+//!     Is = trace(reflected ray, weight·Ks)            stages::reflection
+//!     It = trace(refracted ray, weight·Kt)            stages::refraction (or total internal reflection)
 //!     color = Il + Ks·Is + Kt·It                      tracer
 //!   stop when weight < min_weight or depth > max_depth (termination 3, 4)
 //! ```
 //!
-//! Modules in the order of the algorithm: [`camera`] (viewing rays), [`geometry`]
-//! (ray-sphere and ray-polygon intersection), [`shading`] (local intensity), [`shadow`],
-//! [`reflection`], [`refraction`], [`texture`], [`sampling`] (antialiasing), [`tracer`] (the recursion), [`recorder`]
-//! and [`raytree`] (what the tracer reports), [`render`] (the whole image), [`output`],
-//! [`scene`] (loading), [`cli`].
+//! ## One stack
+//!
+//! The crate is built in layers, from the ground up. A layer may use the layers below it,
+//! never one above: data flows one way, from the scene through the tracer to what it
+//! reports and the outputs. `tests/architecture.rs` reads every `crate::` path in `src/`
+//! and fails on one that runs up, or on files of different folders that use each other.
+//!
+//! ```text
+//!   cli            the command line: one file per subcommand           src/cli/
+//!   serve          the page: `whitted serve`                           src/serve/
+//!   coursework     a student's stages, graded                         src/coursework/
+//!   teach          explain, stage strips, views, diff, cost, hard cases src/teach/
+//!   output         PNG, JSON, text and SVG, written atomically         src/output/
+//!   tracer         the recursion, the ray budget, the whole image      src/tracer/
+//!   record         the recorder, the ray tree, the statistics          src/record/
+//!   search         the closest hit: list, bounding spheres, BVH        src/search/
+//!   stages         the lecture's stages and the kernels that compute them src/stages/
+//!   scene          camera, lights, materials, textures; JSON, NFF, OBJ src/scene/
+//!   geometry       shapes, their intersection formulas, their bounds   src/geometry/
+//!   ground         vectors, rays, errors                              src/ground/
+//! ```
 //!
 //! Vocabulary, used the same way in the code, the lessons and `whitted explain`: `e` ray
 //! origin, `d` unit ray direction, `t` ray parameter, `p` hit point, `n` unit normal facing
@@ -28,46 +44,36 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod accel;
-pub mod aov;
-pub mod budget;
-pub mod camera;
-#[cfg(feature = "cli")]
-pub mod cli;
-pub mod cost;
-pub mod coursework;
-pub mod diff;
-pub mod effects;
-pub mod error;
-pub mod explain;
+pub mod ground;
+
 pub mod geometry;
-pub mod kernels;
-pub mod light;
-pub mod material;
-pub mod math;
-pub mod output;
-pub mod ray;
-pub mod raytree;
-pub mod recorder;
-pub mod reflection;
-pub mod refraction;
-pub mod render;
-pub mod robustness;
-pub mod sampling;
+
 pub mod scene;
-#[cfg(feature = "cli")]
-pub mod serve;
-pub mod shading;
-pub mod shadow;
+
 pub mod stages;
-pub mod stats;
-pub mod texture;
+
+pub mod search;
+
+pub mod record;
+
 pub mod tracer;
 
-pub use accel::Accel;
-pub use error::{Error, Result};
-pub use kernels::Kernels;
-pub use raytree::{PixelTree, RayNode, TreeRecorder};
-pub use recorder::{NoRecorder, Recorder};
+pub mod output;
+
+pub mod teach;
+
+pub mod coursework;
+
+#[cfg(feature = "cli")]
+pub mod serve;
+
+#[cfg(feature = "cli")]
+pub mod cli;
+
+pub use ground::error::{Error, Result};
+pub use record::raytree::{PixelTree, RayNode, TreeRecorder};
+pub use record::recorder::{NoRecorder, Recorder};
 pub use scene::Scene;
+pub use search::Accel;
+pub use stages::kernels::Kernels;
 pub use tracer::Tracer;

@@ -16,9 +16,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use same_picture::{assert_same, generated, polygon, root, sphere, ALL_KERNELS};
-use whitted::accel::AccelChoice;
 use whitted::geometry::KernelChoice;
-use whitted::render::trace_pixels;
+use whitted::search::AccelChoice;
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 
 /// Every scene file under `scenes/` but the SPD's (`scenes/spd/`, tested smaller in
@@ -195,9 +195,9 @@ fn the_lower_index_wins_a_tie_in_the_tree() {
 /// kernel.
 #[test]
 fn rays_through_shared_edges_get_the_lists_answer() {
-    use whitted::accel::{Accel, Accelerator, Traversal};
-    use whitted::math::Vec3;
-    use whitted::ray::Ray;
+    use whitted::ground::math::Vec3;
+    use whitted::ground::ray::Ray;
+    use whitted::search::{Accel, Accelerator, Traversal};
 
     // A fan of triangles around the apex, all sharing edges, each tilted differently.
     let apex = [0.3, 1.1, 0.2];
@@ -269,9 +269,9 @@ fn rays_through_shared_edges_get_the_lists_answer() {
 /// blocker (the lowest-numbered opaque object in the way) are the list's, to the bit.
 #[test]
 fn shadow_rays_through_rows_of_balls_get_the_lists_answer() {
-    use whitted::accel::{Accel, Accelerator, Blocker, Traversal};
-    use whitted::math::Vec3;
-    use whitted::ray::Ray;
+    use whitted::ground::math::Vec3;
+    use whitted::ground::ray::Ray;
+    use whitted::search::{Accel, Accelerator, Blocker, Traversal};
 
     let kts = [0.3, 0.77, 0.91, 0.613, 0.437, 0.5, 0.29, 0.83];
     let mut materials = String::new();
@@ -324,7 +324,7 @@ fn shadow_rays_through_rows_of_balls_get_the_lists_answer() {
                 let end = Vec3::new(8.0, row as f64 + 0.2 - (f64::from(i) * 0.007) % 0.4, 0.0);
                 let ray = Ray::new(origin, (end - origin).normalize());
                 let t_max = (end - origin).length();
-                let k = &whitted::kernels::Robust;
+                let k = &whitted::stages::kernels::Robust;
                 let search = |a: &Accelerator, rule| {
                     a.transmittance(&scene, k, &ray, t_max, rule, &mut Traversal::default())
                 };

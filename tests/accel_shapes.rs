@@ -11,9 +11,9 @@ mod same_picture;
 use std::path::PathBuf;
 
 use same_picture::{assert_same, generated, polygon, root, sphere, ALL_KERNELS};
-use whitted::accel::{AccelChoice, Accelerator};
 use whitted::geometry::{KernelChoice, Shape};
 use whitted::scene;
+use whitted::search::{AccelChoice, Accelerator};
 
 /// The SPD scenes are rendered this small: the list tests every object for every ray,
 /// 66 431 of them in balls5.

@@ -5,11 +5,11 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::process::Command;
 
-use whitted::math::Color;
-use whitted::ray::RayKind;
-use whitted::render::{render, trace_pixels, RenderOptions};
-use whitted::sampling::Sampling;
-use whitted::stats::Stats;
+use whitted::ground::math::Color;
+use whitted::ground::ray::RayKind;
+use whitted::record::stats::Stats;
+use whitted::stages::sampling::Sampling;
+use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Scene, Tracer};
 
 fn whitted_1980(width: u32, height: u32) -> Scene {

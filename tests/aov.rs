@@ -4,7 +4,7 @@
 mod support;
 
 use support::{scratch, whitted};
-use whitted::aov::{category_color, CUT_COLORS};
+use whitted::teach::aov::{category_color, CUT_COLORS};
 
 fn rgb(c: [f64; 3]) -> [u8; 3] {
     c.map(|v| (255.0 * v.clamp(0.0, 1.0)).round() as u8)

@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use whitted::budget::{self, worst_case_per_pixel};
-use whitted::recorder::Outcome;
-use whitted::render::trace_pixels;
-use whitted::sampling::Sampling;
-use whitted::stats::Stats;
+use whitted::record::recorder::Outcome;
+use whitted::record::stats::Stats;
+use whitted::stages::sampling::Sampling;
+use whitted::tracer::budget::{self, worst_case_per_pixel};
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 
 const CAVITY: &str = "tests/limit-scenes/mirror-cavity.json";

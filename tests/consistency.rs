@@ -8,9 +8,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use whitted::math::Color;
-use whitted::render::{render, Image, RenderOptions};
-use whitted::stats::Stats;
+use whitted::ground::math::Color;
+use whitted::record::stats::Stats;
+use whitted::tracer::render::{render, Image, RenderOptions};
 use whitted::{scene, Tracer};
 
 fn root() -> &'static Path {

@@ -9,13 +9,13 @@ use std::time::Duration;
 
 use support::{root, scratch, whitted_within};
 
-use whitted::cost::{self, Axis, CostOptions, Settings};
 use whitted::geometry::KernelChoice;
-use whitted::math::Color;
-use whitted::recorder::NoRecorder;
-use whitted::render::{render, RenderOptions};
-use whitted::sampling::Sampling;
-use whitted::stats::Stats;
+use whitted::ground::math::Color;
+use whitted::record::recorder::NoRecorder;
+use whitted::record::stats::Stats;
+use whitted::stages::sampling::Sampling;
+use whitted::teach::cost::{self, Axis, CostOptions, Settings};
+use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Scene, Tracer};
 
 fn small_scene() -> Scene {
@@ -45,7 +45,7 @@ fn the_report_agrees_with_independent_renders() {
         min_weight: scene.min_weight,
         sampling: Sampling::Grid(1),
         kernels: KernelChoice::Robust,
-        accel: whitted::accel::AccelChoice::Bvh,
+        accel: whitted::search::AccelChoice::Bvh,
     };
     let adaptive = Sampling::Adaptive {
         threshold: 0.02,
@@ -80,7 +80,7 @@ fn the_report_agrees_with_independent_renders() {
         min_weight: 0.0,
         sampling: Sampling::Grid(cost::REFERENCE_SAMPLES),
         kernels: KernelChoice::Robust,
-        accel: whitted::accel::AccelChoice::Bvh,
+        accel: whitted::search::AccelChoice::Bvh,
     };
     assert_eq!(report.references[0].settings, reference);
     let reference_picture = picture(&scene, &reference);
@@ -411,11 +411,11 @@ fn the_lesson_heat_maps_are_what_the_lesson_command_makes_today() {
         min_weight: scene.min_weight,
         sampling: Sampling::Grid(1),
         kernels: KernelChoice::Robust,
-        accel: whitted::accel::AccelChoice::Bvh,
+        accel: whitted::search::AccelChoice::Bvh,
     };
     let adaptive = Sampling::Adaptive {
-        threshold: whitted::sampling::DEFAULT_ADAPTIVE_THRESHOLD,
-        depth: whitted::sampling::DEFAULT_ADAPTIVE_DEPTH,
+        threshold: whitted::stages::sampling::DEFAULT_ADAPTIVE_THRESHOLD,
+        depth: whitted::stages::sampling::DEFAULT_ADAPTIVE_DEPTH,
     };
     let load = || Ok(scene.clone());
     let options = CostOptions {
@@ -791,7 +791,7 @@ fn the_plot_finds_room_for_labels_at_one_spot_and_at_the_edge() {
         min_weight: scene.min_weight,
         sampling: Sampling::Grid(1),
         kernels: KernelChoice::Robust,
-        accel: whitted::accel::AccelChoice::Bvh,
+        accel: whitted::search::AccelChoice::Bvh,
     };
     let adaptive = Sampling::Adaptive {
         threshold: 0.02,

@@ -9,8 +9,8 @@ use whitted::coursework::answers::with_reference_answers;
 use whitted::coursework::call::{Answer, Call};
 use whitted::coursework::cases::{builtin, builtin_cases, CaseKind};
 use whitted::coursework::Assignment;
-use whitted::kernels::Robust;
-use whitted::math::Vec3;
+use whitted::ground::math::Vec3;
+use whitted::stages::kernels::Robust;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))

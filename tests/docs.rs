@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use whitted::math::quantize;
-use whitted::recorder::NoRecorder;
-use whitted::render::{render, RenderOptions};
+use whitted::ground::math::quantize;
+use whitted::record::recorder::NoRecorder;
+use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Tracer};
 
 fn root() -> &'static Path {

@@ -5,10 +5,10 @@
 
 use std::path::Path;
 
-use whitted::explain::{explain, to_text, Calc, Explanation, Stage, Step};
-use whitted::math::{Color, Vec3};
-use whitted::recorder::NoRecorder;
-use whitted::render::{render, trace_pixels, RenderOptions};
+use whitted::ground::math::{Color, Vec3};
+use whitted::record::recorder::NoRecorder;
+use whitted::teach::explain::{explain, to_text, Calc, Explanation, Stage, Step};
+use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Tracer};
 
 fn root() -> &'static Path {
@@ -250,7 +250,7 @@ fn reflection_of_lesson_6_mirrors_about_the_normal() {
     let child = node
         .children
         .iter()
-        .find(|c| c.kind == whitted::ray::RayKind::Reflection)
+        .find(|c| c.kind == whitted::ground::ray::RayKind::Reflection)
         .unwrap();
     assert!((child.direction.unwrap() - r).length() < 1e-12);
 }
@@ -394,7 +394,7 @@ fn the_sum_equals_the_rendered_pixel() {
 fn every_number_is_finite_in_json() {
     let scene = load("lessons/08-recursion.json");
     let e = explained(&scene, 80, 75);
-    let json = whitted::explain::to_json(&e).unwrap();
+    let json = whitted::teach::explain::to_json(&e).unwrap();
     let value: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert!(value["steps"].as_array().unwrap().len() > 10);
     assert!(!json.contains("NaN") && !json.contains("inf"));
@@ -405,7 +405,7 @@ fn every_number_is_finite_in_json() {
 fn the_committed_stage_strip_is_current() {
     let scene = load("whitted-1980.json").with_size(200, 150);
     let tracer = Tracer::new(&scene);
-    let sheet = whitted::stages::stages_image(&tracer, RenderOptions::default()).unwrap();
+    let sheet = whitted::teach::strip::stages_image(&tracer, RenderOptions::default()).unwrap();
     let bytes = whitted::output::png::to_rgb8(&sheet, false);
     let committed = image::open(root().join("lessons/images/stages-whitted-1980.png"))
         .unwrap()
@@ -442,7 +442,7 @@ fn functions_named_in_the_lessons_exist() {
             let name = function.rsplit("::").next().unwrap();
             let source = std::fs::read_to_string(root().join(&file))
                 .unwrap_or_else(|e| panic!("{}: {file}: {e}", path.display()));
-            let found = whitted::explain::formulas::doc_comment_of(&source, name).is_some()
+            let found = whitted::teach::explain::formulas::doc_comment_of(&source, name).is_some()
                 || source.contains(&format!("pub struct {name}"));
             assert!(found, "{}: no {function} in {file}", path.display());
             named += 1;
@@ -455,7 +455,7 @@ fn functions_named_in_the_lessons_exist() {
 fn markdown_shows_the_tex_formula_and_the_numbers() {
     let scene = load("lessons/02-sphere.json");
     let e = explained(&scene, 80, 60).only(&[Stage::Sphere]);
-    let md = whitted::explain::to_markdown(&e);
+    let md = whitted::teach::explain::to_markdown(&e);
     assert!(md.contains("$$ A = x_d^2 + y_d^2 + z_d^2"));
     insta::assert_snapshot!("markdown_02_80_60", md);
 }

@@ -4,11 +4,11 @@
 
 use std::path::Path;
 
-use whitted::explain::formulas::{formula, Source};
-use whitted::explain::slides::slide;
-use whitted::explain::{explain, to_markdown, to_text, Explanation};
-use whitted::raytree::{PixelTree, RayNode};
-use whitted::render::trace_pixels;
+use whitted::record::raytree::{PixelTree, RayNode};
+use whitted::teach::explain::formulas::{formula, Source};
+use whitted::teach::explain::slides::slide;
+use whitted::teach::explain::{explain, to_markdown, to_text, Explanation};
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 
 fn root() -> &'static Path {
@@ -125,9 +125,9 @@ fn the_quadratic_is_printed_in_the_slides_components_first() {
         .unwrap();
     let expected = format!(
         "= 2[{}·(0.0000 − 0.0000) + {}·(0.0000 − 0.0000) + {}·(-5.0000 − 0.0000)]",
-        whitted::explain::signed_term(d.x),
-        whitted::explain::signed_term(d.y),
-        whitted::explain::signed_term(d.z)
+        whitted::teach::explain::signed_term(d.x),
+        whitted::teach::explain::signed_term(d.y),
+        whitted::teach::explain::signed_term(d.z)
     );
     assert_eq!(numbers.trim(), expected);
 }
@@ -141,7 +141,8 @@ fn headings_carry_the_trees_ray_numbers() {
     let text = to_text(&e);
     let tree_text = whitted::output::text::tree_text(&tree);
     for node in tree.nodes() {
-        let traced = node.kind != whitted::ray::RayKind::Shadow && !node.outcome.is_not_traced();
+        let traced =
+            node.kind != whitted::ground::ray::RayKind::Shadow && !node.outcome.is_not_traced();
         if !traced {
             continue;
         }
@@ -160,7 +161,7 @@ fn headings_carry_the_trees_ray_numbers() {
     assert!(text.contains("\n#4 viewing > refraction\n"));
     assert!(text.contains("\n#6 viewing > refraction > reflection\n"));
     let json: serde_json::Value =
-        serde_json::from_str(&whitted::explain::to_json(&e).unwrap()).unwrap();
+        serde_json::from_str(&whitted::teach::explain::to_json(&e).unwrap()).unwrap();
     let first = &json["steps"][0];
     assert_eq!(first["id"], 1);
     assert_eq!(first["ray"], "viewing");
@@ -250,7 +251,9 @@ fn a_depth_keeps_the_rays_above_it() {
     let deeper: Vec<u32> = tree
         .nodes()
         .filter(|n| {
-            n.depth > 2 && n.kind != whitted::ray::RayKind::Shadow && !n.outcome.is_not_traced()
+            n.depth > 2
+                && n.kind != whitted::ground::ray::RayKind::Shadow
+                && !n.outcome.is_not_traced()
         })
         .map(|n| n.id)
         .collect();

@@ -6,10 +6,10 @@
 use std::path::Path;
 
 use whitted::geometry::KernelChoice;
-use whitted::math::Vec3;
-use whitted::recorder::Outcome;
-use whitted::render::{render, trace_pixels, RenderOptions};
-use whitted::robustness::{self, Effort};
+use whitted::ground::math::Vec3;
+use whitted::record::recorder::Outcome;
+use whitted::teach::robustness::{self, Effort};
+use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Scene, Tracer};
 
 fn hard_scene(name: &str) -> Scene {
@@ -102,7 +102,7 @@ fn an_eye_at_1e30_sees_the_sphere_it_looks_at() {
     for tree in trace_pixels(&tracer, &pixels) {
         let viewing = &tree.samples[0];
         let d = viewing.direction.expect("a viewing ray has a direction");
-        assert!(whitted::math::is_finite3(d) && (d.length() - 1.0).abs() < 1e-15);
+        assert!(whitted::ground::math::is_finite3(d) && (d.length() - 1.0).abs() < 1e-15);
         // The sphere (radius 1e30 at the origin, seen from 1.73e30) fills the 40° view.
         assert_eq!(viewing.outcome, Outcome::Hit, "pixel {:?}", tree.pixel);
     }

@@ -1,7 +1,7 @@
 //! The hard cases of numerical robustness, one named test per case of the catalogue.
 //!
 //! Each test runs the case's seeded trials through the tracer's own code (see
-//! `whitted::robustness`) and asserts its pass criterion on every trial with the robust
+//! `whitted::teach::robustness`) and asserts its pass criterion on every trial with the robust
 //! kernels; where the lecture's naive formulas are known to break the case, it asserts
 //! that they do, so that the suite can tell good kernels from bad. Tolerances are in units
 //! of the unit roundoff `u` times the magnitudes involved, and exact answers come from a
@@ -10,9 +10,9 @@
 use std::path::Path;
 
 use whitted::geometry::KernelChoice;
-use whitted::math::{Vec3, UNIT_ROUNDOFF};
-use whitted::render::trace_pixels;
-use whitted::robustness::{self, hollow_glass_scene, refraction_chain, Effort, Tally};
+use whitted::ground::math::{Vec3, UNIT_ROUNDOFF};
+use whitted::teach::robustness::{self, hollow_glass_scene, refraction_chain, Effort, Tally};
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 
 const U: f64 = UNIT_ROUNDOFF;
@@ -283,7 +283,8 @@ fn render_bytes(scene: &whitted::Scene, kernels: KernelChoice) -> Vec<u8> {
     let mut tracer = Tracer::new(scene);
     tracer.kernels = kernels;
     let (image, whitted::NoRecorder) =
-        whitted::render::render(&tracer, whitted::render::RenderOptions::default()).unwrap();
+        whitted::tracer::render::render(&tracer, whitted::tracer::render::RenderOptions::default())
+            .unwrap();
     assert!(
         image
             .pixels
@@ -470,10 +471,10 @@ fn r4_the_tiny_sphere_casts_its_contact_shadow_only_with_robust_kernels() {
     };
     assert_eq!(
         shadow_of(KernelChoice::Robust),
-        whitted::recorder::Outcome::Blocked
+        whitted::record::recorder::Outcome::Blocked
     );
     assert_eq!(
         shadow_of(KernelChoice::Naive),
-        whitted::recorder::Outcome::Lit
+        whitted::record::recorder::Outcome::Lit
     );
 }

@@ -58,7 +58,7 @@ fn an_image_too_large_to_allocate_is_refused_not_aborted() {
     );
     assert!(!png.exists());
     // An allocation that fails is an error value, not an abort.
-    let error = whitted::render::allocate_pixels(u64::MAX).unwrap_err();
+    let error = whitted::tracer::render::allocate_pixels(u64::MAX).unwrap_err();
     assert!(
         error.to_string().contains("--width and --height"),
         "{error}"
@@ -407,7 +407,10 @@ fn the_readme_limits_table_is_the_programs() {
         ("--max-mesh-bytes", scene::MAX_MESH_BYTES),
         ("--max-triangles", scene::MAX_TRIANGLES),
         ("--max-rays-per-pixel", scene::DEFAULT_MAX_RAYS_PER_PIXEL),
-        ("--max-tree-nodes", whitted::budget::DEFAULT_MAX_TREE_NODES),
+        (
+            "--max-tree-nodes",
+            whitted::tracer::budget::DEFAULT_MAX_TREE_NODES,
+        ),
         ("--max-tree-rays", whitted::serve::DEFAULT_TREE_MAX_RAYS),
     ];
     let fixed: [(&str, u64); 4] = [
@@ -415,7 +418,7 @@ fn the_readme_limits_table_is_the_programs() {
         ("`--samples`", u64::from(whitted::cli::MAX_SAMPLES)),
         (
             "`--aa-depth`",
-            u64::from(whitted::sampling::MAX_ADAPTIVE_DEPTH),
+            u64::from(whitted::stages::sampling::MAX_ADAPTIVE_DEPTH),
         ),
         ("`--threads`", whitted::cli::MAX_THREADS as u64),
     ];

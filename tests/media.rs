@@ -6,9 +6,9 @@
 
 use std::path::Path;
 
-use whitted::math::Vec3;
-use whitted::ray::RayKind;
-use whitted::raytree::RayNode;
+use whitted::ground::math::Vec3;
+use whitted::ground::ray::RayKind;
+use whitted::record::raytree::RayNode;
 use whitted::{scene, Tracer};
 
 /// Glass A (η 1.5) around x = −0.5 and water-like B (η 1.33) around x = 0.5, both of
@@ -36,7 +36,7 @@ fn sine(direction: Vec3, normal: Vec3) -> f64 {
 fn overlapping_glass_refracts_between_the_innermost_open_media() {
     let scene = scene::parse(SCENE, Path::new("overlap.json")).unwrap_or_else(|e| panic!("{e}"));
     let tracer = Tracer::new(&scene);
-    let tree = whitted::render::trace_pixels(&tracer, &[(0, 0)]).remove(0);
+    let tree = whitted::tracer::render::trace_pixels(&tracer, &[(0, 0)]).remove(0);
     let index_of = |name: &str| match name {
         "A" => 1.5,
         "B" => 1.33,

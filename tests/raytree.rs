@@ -53,13 +53,13 @@
 use std::path::Path;
 
 use whitted::geometry::Shape;
-use whitted::math::{Color, Vec3};
+use whitted::ground::math::{Color, Vec3};
+use whitted::ground::ray::RayKind;
 use whitted::output::json::round_numbers;
 use whitted::output::text;
-use whitted::ray::RayKind;
-use whitted::recorder::Outcome;
-use whitted::render::trace_pixels;
-use whitted::sampling::Sampling;
+use whitted::record::recorder::Outcome;
+use whitted::stages::sampling::Sampling;
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, PixelTree, RayNode, Scene, Tracer};
 
 /// What a pinned pixel's tree must show.

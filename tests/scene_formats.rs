@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use whitted::geometry::Shape;
-use whitted::math::Vec3;
-use whitted::render::{render, RenderOptions};
+use whitted::ground::math::Vec3;
+use whitted::record::stats::Stats;
 use whitted::scene::{self, LoadOptions};
-use whitted::stats::Stats;
+use whitted::tracer::render::{render, RenderOptions};
 use whitted::{Error, Scene, Tracer};
 
 fn root() -> &'static Path {

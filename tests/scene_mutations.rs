@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use whitted::geometry::KernelChoice;
-use whitted::math::is_finite3;
-use whitted::raytree::RayNode;
+use whitted::ground::math::is_finite3;
+use whitted::record::raytree::RayNode;
 use whitted::{Error, NoRecorder, Tracer};
 
 /// The scenes mutated: every shipped one, the hard cases' included.
@@ -309,7 +309,7 @@ fn check(path: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
                     prop_assert!(is_finite3(color), "{kernels:?}: pixel {x},{y} is {color:?}");
                 }
             }
-            for tree in whitted::render::trace_pixels(&tracer, &pixels[..2]) {
+            for tree in whitted::tracer::render::trace_pixels(&tracer, &pixels[..2]) {
                 prop_assert!(is_finite3(tree.color));
                 prop_assert!(tree.samples.iter().all(node_is_finite), "{tree:?}");
                 // JSON has no NaN: a non-finite number would come out as null. (Turned into

@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use whitted::effects::{Effect, Effects};
-use whitted::recorder::NoRecorder;
-use whitted::render::{render, trace_pixels, RenderOptions};
-use whitted::stats::Stats;
+use whitted::record::recorder::NoRecorder;
+use whitted::record::stats::Stats;
+use whitted::scene::effects::{Effect, Effects};
+use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Scene, Tracer};
 
 fn shipped_scenes() -> Vec<PathBuf> {
@@ -40,7 +40,10 @@ fn small(path: &Path) -> Scene {
     scene.with_size(width, height)
 }
 
-fn render_with_threads(scene: &Scene, threads: usize) -> (Vec<whitted::math::Color>, Stats) {
+fn render_with_threads(
+    scene: &Scene,
+    threads: usize,
+) -> (Vec<whitted::ground::math::Color>, Stats) {
     let tracer = Tracer::new(scene);
     let (image, stats) = render::<Stats>(
         &tracer,
@@ -145,7 +148,7 @@ fn turning_an_effect_off_removes_its_rays() {
     // object.
     let mut narrowed = scene.clone();
     narrowed.effects = narrowed.effects.narrowed(Effects::NONE);
-    let tracer = Tracer::new(&narrowed).with_accel(whitted::accel::AccelChoice::None);
+    let tracer = Tracer::new(&narrowed).with_accel(whitted::search::AccelChoice::None);
     let (_, list) = render::<Stats>(&tracer, RenderOptions::default()).unwrap();
     assert_eq!(
         list.intersection_tests,

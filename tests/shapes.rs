@@ -6,12 +6,12 @@
 
 use std::path::Path;
 
-use whitted::explain::formulas::formula;
-use whitted::explain::{explain, to_text, Explanation};
 use whitted::geometry::triangle::smooth_normal;
 use whitted::geometry::Shape;
-use whitted::raytree::PixelTree;
-use whitted::render::trace_pixels;
+use whitted::record::raytree::PixelTree;
+use whitted::teach::explain::formulas::formula;
+use whitted::teach::explain::{explain, to_text, Explanation};
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Scene, Tracer};
 
 fn shapes_scene() -> Scene {
@@ -151,8 +151,8 @@ fn a_smooth_triangle_shades_with_the_interpolated_normal() {
 #[test]
 fn every_kernel_choice_renders_the_new_shapes_without_nan() {
     use whitted::geometry::KernelChoice;
-    use whitted::render::{render, RenderOptions};
-    use whitted::stats::Stats;
+    use whitted::record::stats::Stats;
+    use whitted::tracer::render::{render, RenderOptions};
     let scene = shapes_scene().with_size(32, 24);
     for kernels in [
         KernelChoice::Robust,

@@ -8,8 +8,8 @@ use std::process::Command;
 use support::{root, scratch, whitted};
 
 use whitted::output::json::to_json_lines;
-use whitted::render::{stream_trees, trace_pixels};
-use whitted::sampling::Sampling;
+use whitted::stages::sampling::Sampling;
+use whitted::tracer::render::{stream_trees, trace_pixels};
 use whitted::{scene, Tracer};
 
 #[test]

@@ -14,7 +14,7 @@
 use std::path::Path;
 
 use whitted::output::svg;
-use whitted::render::trace_pixels;
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, PixelTree, Scene, Tracer};
 
 fn root() -> &'static Path {

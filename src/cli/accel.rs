@@ -4,11 +4,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::accel::compare::{compare, plot_svg, table};
-use crate::accel::AccelChoice;
-use crate::error::Result;
+use crate::ground::error::Result;
 use crate::output;
 use crate::scene::{self, LoadOptions, MAX_PIXELS};
+use crate::search::AccelChoice;
+use crate::teach::accelerators::{compare, plot_svg, table};
 
 /// The most scenes one run compares.
 pub const MAX_SCENES: usize = 64;

@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
-use crate::accel::BuildInfo;
+use crate::search::BuildInfo;
 use crate::tracer::Tracer;
 
 /// A build shorter than this shows no bar.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 use crate::output;
 use crate::scene::{self, LoadOptions};
 

@@ -1,13 +1,13 @@
-//! `whitted cost`: what accuracy costs in time (the work is in [`crate::cost`]).
+//! `whitted cost`: what accuracy costs in time (the work is in [`crate::teach::cost`]).
 
 use std::path::PathBuf;
 
 use clap::Args;
 
 use super::SceneArgs;
-use crate::cost::{self, CostOptions, Settings};
-use crate::error::{Error, Result};
-use crate::sampling::Sampling;
+use crate::ground::error::{Error, Result};
+use crate::stages::sampling::Sampling;
+use crate::teach::cost::{self, CostOptions, Settings};
 
 /// `whitted cost`.
 #[derive(Debug, Args)]

@@ -10,7 +10,7 @@ use crate::coursework::cases::builtin;
 use crate::coursework::class::grade_submissions;
 use crate::coursework::template::{write_project, Dependency};
 use crate::coursework::Assignment;
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 use crate::output;
 
 /// `whitted coursework`.

@@ -4,12 +4,12 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 
-use crate::diff::{diff_images, diff_trees, to_text, Quantity, Tolerances, TreeDiff};
-use crate::error::{Error, Result};
-use crate::math::Color;
+use crate::ground::error::{Error, Result};
+use crate::ground::math::Color;
 use crate::output;
-use crate::raytree::PixelTree;
-use crate::render::Image;
+use crate::record::raytree::PixelTree;
+use crate::teach::diff::{diff_images, diff_trees, to_text, Quantity, Tolerances, TreeDiff};
+use crate::tracer::render::Image;
 
 /// How `whitted diff` prints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -3,9 +3,9 @@
 use clap::{Args, ValueEnum};
 
 use super::{check_pixel, parse_pixel, SceneArgs};
-use crate::error::Result;
-use crate::explain::{explain, explain_with_search, to_json, to_markdown, to_text, Stage};
-use crate::render::trace_pixels;
+use crate::ground::error::Result;
+use crate::teach::explain::{explain, explain_with_search, to_json, to_markdown, to_text, Stage};
+use crate::tracer::render::trace_pixels;
 
 /// How `whitted explain` prints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -44,7 +44,7 @@ pub struct ExplainArgs {
     pub format: Format,
     /// The most nodes (rays traced and branches cut) a recorded ray tree may have; a
     /// larger tree is refused before it is built (default 20000).
-    #[arg(long, default_value_t = crate::budget::DEFAULT_MAX_TREE_NODES,
+    #[arg(long, default_value_t = crate::tracer::budget::DEFAULT_MAX_TREE_NODES,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub max_tree_nodes: u64,
 }
@@ -57,7 +57,7 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     let scene = args.scene.load()?;
     check_pixel(&scene, args.pixel)?;
     let tracer = args.scene.tracer(&scene);
-    crate::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
+    crate::tracer::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
     let trees = trace_pixels(&tracer, &[args.pixel]);
     // The accelerator's searches are explained when asked for (--stage search).
     let mut explanation = if args.stage.contains(&Stage::Search) {

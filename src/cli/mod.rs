@@ -18,16 +18,16 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::accel::AccelChoice;
-use crate::effects::{Effect, Effects};
-use crate::error::{Error, Result};
 use crate::geometry::KernelChoice;
-use crate::sampling::{
-    Antialiasing, Sampling, DEFAULT_ADAPTIVE_DEPTH, DEFAULT_ADAPTIVE_THRESHOLD, MAX_ADAPTIVE_DEPTH,
-};
+use crate::ground::error::{Error, Result};
+use crate::scene::effects::{Effect, Effects};
 use crate::scene::{
     self, LoadOptions, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS, MAX_PIXELS_LIMIT, MAX_SCENE_BYTES,
     MAX_TEXTURE_PIXELS,
+};
+use crate::search::AccelChoice;
+use crate::stages::sampling::{
+    Antialiasing, Sampling, DEFAULT_ADAPTIVE_DEPTH, DEFAULT_ADAPTIVE_THRESHOLD, MAX_ADAPTIVE_DEPTH,
 };
 use crate::tracer::Tracer;
 
@@ -299,7 +299,7 @@ pub(crate) fn parse_effects(text: &str) -> std::result::Result<Effects, String> 
                 .ok_or_else(|| {
                     let names = Effect::ALL.map(Effect::name);
                     let expected = "expected shadows, reflection, refraction, textures or none";
-                    match crate::error::closest(name, names.into_iter().chain(["none"])) {
+                    match crate::ground::error::closest(name, names.into_iter().chain(["none"])) {
                         Some(best) => {
                             format!(
                                 "unknown effect \"{name}\", did you mean \"{best}\"? ({expected})"
@@ -356,7 +356,9 @@ impl SceneArgs {
         if let Some(budget) = self.max_rays_per_pixel {
             scene.max_rays = budget;
         }
-        if let Some(warning) = crate::budget::budget_warning(&scene, self.tracer(&scene).sampling) {
+        if let Some(warning) =
+            crate::tracer::budget::budget_warning(&scene, self.tracer(&scene).sampling)
+        {
             warn(&warning);
         }
         Ok(scene)

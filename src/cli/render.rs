@@ -7,14 +7,14 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{check_pixel, parse_pixel, parse_region, SceneArgs};
-use crate::accel::{AccelChoice, BuildInfo};
-use crate::budget::OverBudget;
-use crate::effects::Effect;
-use crate::error::{Error, Result};
 use crate::geometry::KernelChoice;
+use crate::ground::error::{Error, Result};
 use crate::output;
-use crate::render::{render, trace_pixels, RenderOptions};
-use crate::stats::Stats;
+use crate::record::stats::Stats;
+use crate::scene::effects::Effect;
+use crate::search::{AccelChoice, BuildInfo};
+use crate::tracer::budget::OverBudget;
+use crate::tracer::render::{render, trace_pixels, RenderOptions};
 
 /// `whitted render`.
 #[derive(Debug, Args)]
@@ -60,7 +60,7 @@ pub struct RenderArgs {
     pub mark: Option<PathBuf>,
     /// The most nodes (rays traced and branches cut) a recorded ray tree may have; a
     /// larger tree is refused before it is built (default 20000).
-    #[arg(long, default_value_t = crate::budget::DEFAULT_MAX_TREE_NODES,
+    #[arg(long, default_value_t = crate::tracer::budget::DEFAULT_MAX_TREE_NODES,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub max_tree_nodes: u64,
     /// Write a whole-image view of how the pixels were traced instead of the picture:
@@ -68,7 +68,7 @@ pub struct RenderArgs {
     /// (total internal reflection, max_depth, min_weight, budget); its legend is drawn in
     /// a strip below the view.
     #[arg(long, value_enum, conflicts_with_all = ["stats", "stats_json", "srgb"])]
-    pub aov: Option<crate::aov::AovKind>,
+    pub aov: Option<crate::teach::aov::AovKind>,
 }
 
 /// The SVG file of each traced pixel: `path` itself for a single pixel, otherwise
@@ -201,7 +201,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
 
     let tracer = args.scene.tracer(&scene);
     let accel = super::build::build(&tracer);
-    crate::budget::check_tree_sizes(&tracer, args.trace.iter().copied(), args.max_tree_nodes)?;
+    crate::tracer::budget::check_tree_sizes(
+        &tracer,
+        args.trace.iter().copied(),
+        args.max_tree_nodes,
+    )?;
     let options = RenderOptions {
         threads: args.threads,
         progress: true,
@@ -209,7 +213,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let want_stats = args.stats || args.stats_json.is_some();
     let (image, stats, over_budget) = if let Some(kind) = args.aov {
         // The view draws the budget's cuts itself (`--aov cuts`).
-        let view = crate::aov::render_view(&tracer, kind, options)?;
+        let view = crate::teach::aov::render_view(&tracer, kind, options)?;
         (view, Stats::default(), 0)
     } else if want_stats {
         let (image, stats) = render::<Stats>(&tracer, options)?;
@@ -227,7 +231,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let region = match (args.trace_region, &args.tree_jsonl) {
         (Some(region), Some(path)) => {
             let mut file = output::atomic::AtomicFile::create(path)?;
-            crate::render::stream_trees(
+            crate::tracer::render::stream_trees(
                 &tracer,
                 region,
                 args.max_tree_nodes,
@@ -270,7 +274,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let written = Instant::now();
     let pixels = u64::from(image.width) * u64::from(image.height);
-    if let Some(warning) = crate::budget::over_budget_warning(&scene, over_budget, pixels) {
+    if let Some(warning) = crate::tracer::budget::over_budget_warning(&scene, over_budget, pixels) {
         super::warn(&warning);
     }
 

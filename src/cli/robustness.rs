@@ -2,8 +2,8 @@
 
 use clap::Args;
 
-use crate::error::Result;
-use crate::robustness::{run_all, table, Effort};
+use crate::ground::error::Result;
+use crate::teach::robustness::{run_all, table, Effort};
 
 /// `whitted robustness`.
 #[derive(Debug, Args)]

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::error::Result;
+use crate::ground::error::Result;
 use crate::scene::MAX_PIXELS;
 use crate::serve::{Options, DEFAULT_TREE_MAX_RAYS};
 

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::SceneArgs;
-use crate::error::Result;
+use crate::ground::error::Result;
 use crate::output;
-use crate::render::RenderOptions;
-use crate::stages::stages_image;
+use crate::teach::strip::stages_image;
+use crate::tracer::render::RenderOptions;
 
 /// `whitted stages`.
 #[derive(Debug, Args)]
@@ -30,7 +30,7 @@ pub struct StagesArgs {
 /// Bad scenes, an output that cannot be written.
 pub fn run(args: &StagesArgs) -> Result<()> {
     let scene = args.scene.load()?;
-    crate::stages::check_sheet_size(&scene, args.scene.pixel_limit())?;
+    crate::teach::strip::check_sheet_size(&scene, args.scene.pixel_limit())?;
     super::check_not_an_input(&args.output, &scene)?;
     output::atomic::check_writable(&args.output)?;
     super::check_png(&args.output, "-o")?;
@@ -47,7 +47,7 @@ pub fn run(args: &StagesArgs) -> Result<()> {
             "{}×{} PNG, {} stages",
             sheet.width,
             sheet.height,
-            crate::stages::stage_scenes(&scene).len()
+            crate::teach::strip::stage_scenes(&scene).len()
         ),
     );
     Ok(())

@@ -6,9 +6,9 @@ use clap::Args;
 
 use super::render::check_distinct;
 use super::{check_pixel, parse_pixel, SceneArgs};
-use crate::error::Result;
+use crate::ground::error::Result;
 use crate::output;
-use crate::render::trace_pixels;
+use crate::tracer::render::trace_pixels;
 
 /// `whitted trace`.
 #[derive(Debug, Args)]
@@ -28,7 +28,7 @@ pub struct TraceArgs {
     pub svg: Option<PathBuf>,
     /// The most nodes (rays traced and branches cut) a recorded ray tree may have; a
     /// larger tree is refused before it is built (default 20000).
-    #[arg(long, default_value_t = crate::budget::DEFAULT_MAX_TREE_NODES,
+    #[arg(long, default_value_t = crate::tracer::budget::DEFAULT_MAX_TREE_NODES,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub max_tree_nodes: u64,
 }
@@ -50,7 +50,7 @@ pub fn run(args: &TraceArgs) -> Result<()> {
         output::atomic::check_writable(path)?;
     }
     let tracer = args.scene.tracer(&scene);
-    crate::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
+    crate::tracer::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
     let trees = trace_pixels(&tracer, &[args.pixel]);
     let tree = &trees[0];
     super::print_stdout(&output::text::tree_text(tree));

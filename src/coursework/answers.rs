@@ -5,8 +5,8 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::error::{Error, Result};
-use crate::kernels::Robust;
+use crate::ground::error::{Error, Result};
+use crate::stages::kernels::Robust;
 
 use super::cases::{parse_cases, CaseKind};
 

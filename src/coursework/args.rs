@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use crate::explain::Stage;
+use crate::teach::explain::Stage;
 
 use super::assignment::Assignment;
 use super::cases::SCENES;

@@ -1,4 +1,4 @@
-//! The assignments a course can set: which [`Kernels`](crate::Kernels) methods the student
+//! The assignments a course can set: which [`Kernels`](crate::stages::kernels::Kernels) methods the student
 //! writes, the lesson that teaches them, the formulas of the catalogue they compute and the
 //! scenes their work is rendered in.
 
@@ -26,7 +26,7 @@ pub enum Assignment {
     Recursion,
 }
 
-/// One method of [`crate::Kernels`] that an assignment asks for.
+/// One method of [`crate::stages::kernels::Kernels`] that an assignment asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
@@ -90,7 +90,7 @@ impl Method {
         Self::ALL.into_iter().find(|m| m.name() == name)
     }
 
-    /// The ids of the catalogue's formulas (`src/explain/formulas.rs`) it computes.
+    /// The ids of the catalogue's formulas (`src/teach/explain/formulas.rs`) it computes.
     #[must_use]
     pub fn formulas(self) -> &'static [&'static str] {
         match self {
@@ -170,7 +170,7 @@ impl Assignment {
         }
     }
 
-    /// The methods of [`crate::Kernels`] the student writes.
+    /// The methods of [`crate::stages::kernels::Kernels`] the student writes.
     #[must_use]
     pub fn methods(self) -> &'static [Method] {
         match self {
@@ -222,7 +222,7 @@ impl fmt::Display for Assignment {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::explain::formulas::CATALOGUE;
+    use crate::teach::explain::formulas::CATALOGUE;
 
     #[test]
     fn names_go_both_ways_and_formulas_are_in_the_catalogue() {

@@ -7,16 +7,16 @@
 //! that grazes an edge, a refraction near the critical angle), and it is no mistake of the
 //! student's. If they do not, the call, its inputs and both answers are the finding.
 
-use crate::diff::{find, Difference, Quantity, Tolerances};
 use crate::geometry::polygon::Polygon;
 use crate::geometry::{Shape, SurfacePoint};
-use crate::kernels::{Kernels, LightAtPoint, Robust};
-use crate::light::to_light;
-use crate::math::{Color, Vec3, UNIT_ROUNDOFF};
-use crate::ray::{Ray, RayKind};
-use crate::raytree::{PixelTree, RayNode};
-use crate::recorder::Outcome;
+use crate::ground::math::{Color, Vec3, UNIT_ROUNDOFF};
+use crate::ground::ray::{Ray, RayKind};
+use crate::record::raytree::{PixelTree, RayNode};
+use crate::record::recorder::Outcome;
+use crate::scene::light::to_light;
 use crate::scene::Scene;
+use crate::stages::kernels::{Kernels, LightAtPoint, Robust};
+use crate::teach::diff::{find, Difference, Quantity, Tolerances};
 
 use super::call::Call;
 use super::compare::{compare, Tolerance, Verdict, Wrong};
@@ -200,7 +200,10 @@ fn sum<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Toler
     let tir =
         child(RayKind::Refraction).is_some_and(|c| c.outcome == Outcome::TotalInternalReflection);
     let (ks, kt) = if tir {
-        let own = if scene.effects.is_on(crate::effects::Effect::Reflection) {
+        let own = if scene
+            .effects
+            .is_on(crate::scene::effects::Effect::Reflection)
+        {
             material.ks
         } else {
             0.0
@@ -408,9 +411,9 @@ pub fn ray_of_call<'t>(tree: &'t PixelTree, call: &Call) -> Option<&'t RayNode> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accel::ObjectList;
-    use crate::diff::diff_trees;
     use crate::geometry::cylinder::Cylinder;
+    use crate::search::ObjectList;
+    use crate::teach::diff::diff_trees;
     use crate::tracer::Tracer;
 
     /// A cylinder test that finds the reference's hit a little too far.
@@ -459,7 +462,7 @@ mod tests {
     }
 
     fn trace<K: Kernels>(tracer: &Tracer<'_>, kernels: &K, x: u32, y: u32) -> PixelTree {
-        let mut recorder = crate::raytree::TreeRecorder::new(tracer.scene);
+        let mut recorder = crate::record::raytree::TreeRecorder::new(tracer.scene);
         tracer.trace_pixel_with(kernels, &ObjectList, x, y, &mut recorder);
         recorder.trees.remove(0)
     }

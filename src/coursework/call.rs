@@ -6,14 +6,14 @@ use std::fmt::Write;
 
 use serde_json::{json, Map, Value};
 
-use crate::explain::vec3;
 use crate::geometry::polygon::Polygon;
 use crate::geometry::sphere::Sphere;
 use crate::geometry::SurfacePoint;
-use crate::kernels::{Kernels, LightAtPoint};
-use crate::light::PointLight;
-use crate::math::{Color, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::{Color, Vec3};
+use crate::ground::ray::Ray;
+use crate::scene::light::PointLight;
+use crate::stages::kernels::{Kernels, LightAtPoint};
+use crate::teach::explain::vec3;
 
 use super::assignment::Method;
 
@@ -259,7 +259,7 @@ impl Call {
                 .map(|part| {
                     let trimmed = part.trim_matches(|c| c == '(' || c == ')');
                     match trimmed.parse::<f64>() {
-                        Ok(x) => part.replace(trimmed, &crate::explain::num(x)),
+                        Ok(x) => part.replace(trimmed, &crate::teach::explain::num(x)),
                         Err(_) => part.to_string(),
                     }
                 })
@@ -525,7 +525,7 @@ impl Answer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kernels::Robust;
+    use crate::stages::kernels::Robust;
 
     #[test]
     fn a_call_reads_back_what_it_needs_and_runs() {

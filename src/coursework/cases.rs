@@ -32,7 +32,7 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 use crate::scene::{self, LoadOptions, Scene};
 
 use super::assignment::{Assignment, Method};

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 use crate::output::atomic::write_atomic;
 
 use super::assignment::Assignment;

@@ -6,17 +6,17 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::accel::ObjectList;
-use crate::diff::{diff_trees, to_text as diff_text, Tolerances};
-use crate::error::{Error, Result};
-use crate::explain::{explain, to_text as explain_text, Stage};
-use crate::kernels::{Kernels, Robust};
-use crate::math::Color;
+use crate::ground::error::{Error, Result};
+use crate::ground::math::Color;
 use crate::output;
-use crate::raytree::{PixelTree, TreeRecorder};
-use crate::recorder::NoRecorder;
-use crate::render::Image;
+use crate::record::raytree::{PixelTree, TreeRecorder};
+use crate::record::recorder::NoRecorder;
 use crate::scene::{self, LoadOptions, Scene};
+use crate::search::ObjectList;
+use crate::stages::kernels::{Kernels, Robust};
+use crate::teach::diff::{diff_trees, to_text as diff_text, Tolerances};
+use crate::teach::explain::{explain, to_text as explain_text, Stage};
+use crate::tracer::render::Image;
 use crate::tracer::Tracer;
 
 use super::assignment::Assignment;

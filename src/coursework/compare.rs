@@ -22,8 +22,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::math::{is_finite3, Color, Vec3, UNIT_ROUNDOFF};
-use crate::ray::Ray;
+use crate::ground::math::{is_finite3, Color, Vec3, UNIT_ROUNDOFF};
+use crate::ground::ray::Ray;
 
 use super::call::{Answer, Call};
 use super::hints;
@@ -117,7 +117,7 @@ fn scale(call: &Call) -> f64 {
         Call::Refract { d, n, eta_i, eta_t } => {
             let eta_r = eta_i / eta_t;
             let cos_i = (-*d).dot(*n);
-            let k = crate::refraction::refraction_radicand(cos_i, eta_r);
+            let k = crate::stages::refraction::refraction_radicand(cos_i, eta_r);
             1.0 + eta_r / k.max(UNIT_ROUNDOFF).sqrt()
         }
         Call::Ambient { ia, kd, color } => 1f64.max(largest(*ia) * kd * largest(*color)),
@@ -300,7 +300,7 @@ pub(super) fn near(a: Color, b: Color, s: f64) -> bool {
 mod tests {
     use super::*;
     use crate::geometry::sphere::Sphere;
-    use crate::kernels::{Kernels, Robust};
+    use crate::stages::kernels::{Kernels, Robust};
 
     fn sphere_call(d: Vec3) -> Call {
         Call::IntersectSphere {
@@ -394,7 +394,7 @@ mod tests {
     #[test]
     fn a_shadow_ray_must_leave_the_surface_and_reach_its_light() {
         use crate::geometry::{Shape, ShapeHit};
-        use crate::light::PointLight;
+        use crate::scene::light::PointLight;
         let sphere = Shape::Sphere(Sphere {
             center: Vec3::ZERO,
             radius: 1.0,

@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use crate::kernels::Kernels;
+use crate::stages::kernels::Kernels;
 
 use super::cases::Case;
 use super::run::{run_case, CaseResult, Status};

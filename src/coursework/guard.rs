@@ -13,17 +13,17 @@ use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 
-use crate::camera::Camera;
 use crate::geometry::cone::Cone;
 use crate::geometry::cylinder::Cylinder;
 use crate::geometry::polygon::Polygon;
 use crate::geometry::sphere::Sphere;
 use crate::geometry::triangle::Triangle;
 use crate::geometry::{ShapeHit, SurfacePoint};
-use crate::kernels::{Kernels, LightAtPoint, Robust};
-use crate::light::PointLight;
-use crate::math::{is_finite3, Color, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::{is_finite3, Color, Vec3};
+use crate::ground::ray::Ray;
+use crate::scene::camera::Camera;
+use crate::scene::light::PointLight;
+use crate::stages::kernels::{Kernels, LightAtPoint, Robust};
 
 use super::call::{Answer, Call};
 
@@ -564,8 +564,8 @@ mod tests {
 
     #[test]
     fn the_guarded_reference_traces_every_shape_as_the_reference_does() {
-        use crate::accel::ObjectList;
-        use crate::recorder::NoRecorder;
+        use crate::record::recorder::NoRecorder;
+        use crate::search::ObjectList;
         let scene = crate::scene::load(std::path::Path::new("scenes/shapes.json")).unwrap();
         let tracer = crate::tracer::Tracer::new(&scene);
         let guard = Guarded::new(&Robust);

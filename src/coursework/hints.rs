@@ -1,8 +1,8 @@
 //! Hints: a wrong answer compared with what the common mistakes would have given for the
 //! same inputs. The first mistake that reproduces the answer names it.
 
-use crate::math::{is_finite3, Color, Vec3};
-use crate::refraction::{refract, refraction_radicand};
+use crate::ground::math::{is_finite3, Color, Vec3};
+use crate::stages::refraction::{refract, refraction_radicand};
 
 use super::call::{Answer, Call};
 use super::compare::near;
@@ -146,7 +146,7 @@ pub fn hint(call: &Call, yours: &Answer, reference: &Answer) -> Option<String> {
             let Answer::Color(c) = yours else { return None };
             let n_dot_l = at.n.dot(at.l).max(0.0);
             let diffuse = at.kd * at.color * n_dot_l;
-            let highlight = Color::splat(crate::shading::phong_highlight(
+            let highlight = Color::splat(crate::stages::shading::phong_highlight(
                 at.specular,
                 at.shininess,
                 at.n,
@@ -154,7 +154,7 @@ pub fn hint(call: &Call, yours: &Answer, reference: &Answer) -> Option<String> {
                 at.v,
             ));
             let wrong_r = {
-                let r = crate::reflection::reflect(at.l, at.n);
+                let r = crate::stages::reflection::reflect(at.l, at.n);
                 let rv = r.dot(at.v);
                 Color::splat(if rv > 0.0 {
                     at.specular * rv.powf(at.shininess)

@@ -17,7 +17,7 @@
 //! with a time limit ([`grade`]): a unit case calls the student's method on chosen inputs
 //! (ordinary and numerically hard ones) and compares each answer with the reference's, with
 //! a tolerance per quantity ([`compare`]); a scene case renders a scene both ways, and where
-//! a pixel differs it compares the two ray trees ([`crate::diff`]) and calls the method that
+//! a pixel differs it compares the two ray trees ([`crate::teach::diff`]) and calls the method that
 //! computed the first differing quantity again, with the reference's inputs there, so that a
 //! rounding difference the scene makes larger is told from a mistake ([`attribute`]). A
 //! student's answer that breaks a method's promise (NaN, `t ≤ 0`, a direction that is not
@@ -27,8 +27,8 @@
 //!
 //! ```
 //! use whitted::coursework::{check, Assignment, CheckOptions};
-//! use whitted::kernels::Kernels;
-//! use whitted::math::Vec3;
+//! use whitted::stages::kernels::Kernels;
+//! use whitted::ground::math::Vec3;
 //!
 //! /// A student's reflection: the lecture's formula.
 //! struct Mine;
@@ -47,8 +47,8 @@
 //!
 //! ```
 //! use whitted::coursework::{check, Assignment, CheckOptions};
-//! use whitted::kernels::Kernels;
-//! use whitted::math::Vec3;
+//! use whitted::stages::kernels::Kernels;
+//! use whitted::ground::math::Vec3;
 //!
 //! /// The sign of the 2 (d · n) n term flipped.
 //! struct Flipped;
@@ -86,8 +86,8 @@ pub mod template;
 
 use std::process::ExitCode;
 
-use crate::error::{Error, Result};
-use crate::kernels::Kernels;
+use crate::ground::error::{Error, Result};
+use crate::stages::kernels::Kernels;
 
 pub use args::{Format, Request};
 pub use assignment::{Assignment, Method};
@@ -102,17 +102,17 @@ pub use run::{run_case, CaseResult, Finding, Status};
 
 /// What a student's `src/lib.rs` needs: the trait and the types its methods take.
 pub mod prelude {
-    pub use crate::camera::Camera;
     pub use crate::geometry::cone::Cone;
     pub use crate::geometry::cylinder::Cylinder;
     pub use crate::geometry::polygon::Polygon;
     pub use crate::geometry::sphere::Sphere;
     pub use crate::geometry::triangle::Triangle;
     pub use crate::geometry::{ShapeHit, SurfacePoint};
-    pub use crate::kernels::{Kernels, LightAtPoint};
-    pub use crate::light::PointLight;
-    pub use crate::math::{Color, Vec3};
-    pub use crate::ray::Ray;
+    pub use crate::ground::math::{Color, Vec3};
+    pub use crate::ground::ray::Ray;
+    pub use crate::scene::camera::Camera;
+    pub use crate::scene::light::PointLight;
+    pub use crate::stages::kernels::{Kernels, LightAtPoint};
 }
 
 /// The student's program: reads the command line (see [`args::help`]) and runs it with

@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::explain::formulas::formula;
-use crate::kernels::{Kernels, Robust};
+use crate::stages::kernels::{Kernels, Robust};
+use crate::teach::explain::formulas::formula;
 
 use super::call::Call;
 use super::cases::{Case, CaseKind, Visibility};

@@ -11,14 +11,14 @@
 //!    without changing the picture: the first of them is a note
 //! ```
 
-use crate::accel::ObjectList;
-use crate::diff::{diff_trees, Difference, Tolerances};
-use crate::error::Result;
-use crate::explain::formulas::formula;
-use crate::kernels::{Kernels, Robust};
-use crate::math::{Color, UNIT_ROUNDOFF};
-use crate::raytree::{PixelTree, TreeRecorder};
-use crate::recorder::{Outcome, RayStart, Recorder};
+use crate::ground::error::Result;
+use crate::ground::math::{Color, UNIT_ROUNDOFF};
+use crate::record::raytree::{PixelTree, TreeRecorder};
+use crate::record::recorder::{Outcome, RayStart, Recorder};
+use crate::search::ObjectList;
+use crate::stages::kernels::{Kernels, Robust};
+use crate::teach::diff::{diff_trees, Difference, Tolerances};
+use crate::teach::explain::formulas::formula;
 use crate::tracer::Tracer;
 
 use super::attribute::{attribute, ray_of_call, Blame};
@@ -147,7 +147,7 @@ pub fn run_scene<K: Kernels>(
             let reference_answer = call.run(&Robust);
             let tree = tree(&tracer, &Robust, (x, y));
             finding.ray = ray_of_call(&tree, &call).and_then(|node| {
-                crate::diff::find(&tree, node.id).map(|f| format!("#{} {}", node.id, f.path))
+                crate::teach::diff::find(&tree, node.id).map(|f| format!("#{} {}", node.id, f.path))
             });
             let yours_answer = call.run(student);
             finding.hint = hints::hint(&call, &yours_answer, &reference_answer);
@@ -164,10 +164,11 @@ pub fn run_scene<K: Kernels>(
     }
 
     // The pixels whose colours differ, and the rays of each.
-    let color_k = Tolerances::default().get(crate::diff::Quantity::Color);
+    let color_k = Tolerances::default().get(crate::teach::diff::Quantity::Color);
     let differs = |a: Color, b: Color| {
         let scale = 1f64.max(a.abs().max_element()).max(b.abs().max_element());
-        (a - b).abs().max_element() > color_k * UNIT_ROUNDOFF * scale || !crate::math::is_finite3(b)
+        (a - b).abs().max_element() > color_k * UNIT_ROUNDOFF * scale
+            || !crate::ground::math::is_finite3(b)
     };
     let pixel_at = |i: usize| ((i % width as usize) as u32, (i / width as usize) as u32);
     let differing: Vec<usize> = (0..reference.len())

@@ -7,8 +7,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result};
-use crate::explain::formulas::formula;
+use crate::ground::error::{Error, Result};
+use crate::teach::explain::formulas::formula;
 
 use super::assignment::Assignment;
 

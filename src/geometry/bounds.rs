@@ -1,4 +1,4 @@
-//! The box around each shape, for the accelerators (`src/accel/`): a search tests a shape
+//! The box around each shape, for the accelerators (`src/search/`): a search tests a shape
 //! only when the ray meets a volume holding its box.
 //!
 //! A box must hold every point the shape's intersection test can report, so each one is
@@ -6,8 +6,8 @@
 //! rounded one float outwards.
 
 use super::cylinder::AxisFrame;
-use crate::accel::Aabb;
-use crate::math::{gamma, Vec3};
+use crate::geometry::aabb::Aabb;
+use crate::ground::math::{gamma, Vec3};
 
 /// The box around an open cylinder or cone: the circle of radius `rb` around the base `b`
 /// and the circle of radius `rt` around the top `b + h a`, both across the axis `a` of

@@ -10,8 +10,8 @@
 //! cone and takes the stable roots.
 
 use super::cylinder::{stable_roots, AxialError, AxisFrame, BoundingSphere, Shifted};
-use crate::math::{Vec3, UNIT_ROUNDOFF};
-use crate::ray::Ray;
+use crate::ground::math::{Vec3, UNIT_ROUNDOFF};
+use crate::ground::ray::Ray;
 
 /// An open truncated cone: radius `rb` at the base, `rt ≤ rb` at the top (0 for a pointed
 /// cone), along the axis from `b` to `b + h a`.
@@ -381,12 +381,12 @@ mod tests {
         let t = intersect_cone(&ray, &cone, f64::INFINITY).unwrap();
         let (p, err) = cone_hit_point(&ray, &cone, t);
         let n = cone_normal(&cone, p);
-        let out = crate::math::offset_ray_origin(p, err, n, n);
+        let out = crate::ground::math::offset_ray_origin(p, err, n, n);
         assert_eq!(
             intersect_cone(&Ray::new(out, n), &cone, f64::INFINITY),
             None
         );
-        let start = crate::math::offset_ray_origin(p, err, n, ray.direction);
+        let start = crate::ground::math::offset_ray_origin(p, err, n, ray.direction);
         let again = intersect_cone(&Ray::new(start, ray.direction), &cone, f64::INFINITY);
         assert!(again.is_some_and(|t| t > 1.0), "{again:?}");
     }

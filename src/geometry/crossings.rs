@@ -18,8 +18,8 @@
 //! aimed at the edge cannot slip between them.
 
 use super::polygon::{Polygon, RayFrame, NAIVE_PARALLEL_EPSILON};
-use crate::math::{gamma, max_axis, Vec2, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::{gamma, max_axis, Vec2, Vec3};
+use crate::ground::ray::Ray;
 
 /// The number of edges of the closed outline `points` that the half-line from `p` along
 /// `+u` crosses (Haines' crossings test, in the plane).
@@ -288,13 +288,13 @@ mod tests {
         let t = intersect_concave_polygon(&ray, &big, f64::INFINITY).unwrap();
         let (p, err) = plane_hit_point(&ray, &big, t);
         let d = Vec3::new(0.2, 0.1, 1.0).normalize();
-        let origin = crate::math::offset_ray_origin(p, err, big.normal, d);
+        let origin = crate::ground::math::offset_ray_origin(p, err, big.normal, d);
         assert_eq!(
             intersect_concave_polygon(&Ray::new(origin, d), &big, f64::INFINITY),
             None
         );
         let back = Vec3::new(0.2, 0.1, -1.0).normalize();
-        let origin = crate::math::offset_ray_origin(p, err, big.normal, back);
+        let origin = crate::ground::math::offset_ray_origin(p, err, big.normal, back);
         assert_eq!(
             intersect_concave_polygon(&Ray::new(origin, back), &big, f64::INFINITY),
             None

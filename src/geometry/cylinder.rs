@@ -15,8 +15,8 @@
 
 use std::fmt;
 
-use crate::math::{gamma, Vec3, UNIT_ROUNDOFF};
-use crate::ray::Ray;
+use crate::ground::math::{gamma, Vec3, UNIT_ROUNDOFF};
+use crate::ground::ray::Ray;
 
 /// An orthonormal frame along an axis: the base point `b`, two unit vectors `u`, `v`
 /// across the axis and the unit axis `a`, right-handed (`u × v = a`).
@@ -413,10 +413,10 @@ pub fn cylinder_hit_point(ray: &Ray, cylinder: &Cylinder, t: f64) -> (Vec3, Vec3
 /// u = φ / 2π,  φ = atan2(y, x) in [0, 2π),   v = z / h      (in the frame)
 /// ```
 #[must_use]
-pub fn axial_uv(frame: &AxisFrame, height: f64, p: Vec3) -> crate::math::Vec2 {
+pub fn axial_uv(frame: &AxisFrame, height: f64, p: Vec3) -> crate::ground::math::Vec2 {
     let local = frame.to_local(p);
     let phi = local.y.atan2(local.x).rem_euclid(std::f64::consts::TAU);
-    crate::math::Vec2::new(phi / std::f64::consts::TAU, local.z / height)
+    crate::ground::math::Vec2::new(phi / std::f64::consts::TAU, local.z / height)
 }
 
 #[cfg(test)]
@@ -553,13 +553,13 @@ mod tests {
         let (p, err) = cylinder_hit_point(&ray, &cyl, t);
         let n = cylinder_normal(&cyl, p);
         // Leaving outwards: nothing; going inwards: the far wall, not the start.
-        let out = crate::math::offset_ray_origin(p, err, n, n);
+        let out = crate::ground::math::offset_ray_origin(p, err, n, n);
         assert_eq!(
             intersect_cylinder(&Ray::new(out, n), &cyl, f64::INFINITY),
             None
         );
         let inward = ray.direction;
-        let start = crate::math::offset_ray_origin(p, err, n, inward);
+        let start = crate::ground::math::offset_ray_origin(p, err, n, inward);
         let again = intersect_cylinder(&Ray::new(start, inward), &cyl, f64::INFINITY).unwrap();
         assert!(again > 1.0, "{again}");
     }

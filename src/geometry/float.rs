@@ -13,7 +13,7 @@
 use std::fmt::Debug;
 use std::ops::{Add, Div, Index, Mul, Neg, Sub};
 
-use crate::math::Vec3;
+use crate::ground::math::Vec3;
 
 /// A floating-point type the kernels can compute in (`f64` or `f32`).
 pub trait Float:
@@ -66,7 +66,7 @@ pub trait Float:
     /// Three values widened to `f64` (exact; for `f64` the array itself, moved whole).
     fn widen_array(a: [Self; 3]) -> [f64; 3];
 
-    /// `γn` in this precision (see [`crate::math::gamma`]).
+    /// `γn` in this precision (see [`crate::ground::math::gamma`]).
     ///
     /// ```text
     /// γn = n·u / (1 − n·u)
@@ -104,7 +104,7 @@ pub trait Vector3<F: Copy>:
     fn max_element(self) -> F;
 
     /// `self` with its components reordered to `(v[x], v[y], v[z])` (see
-    /// [`crate::math::permute`]).
+    /// [`crate::ground::math::permute`]).
     #[must_use]
     fn permute(self, x: usize, y: usize, z: usize) -> Self {
         Self::new(self[x], self[y], self[z])
@@ -169,7 +169,7 @@ impl Float for f64 {
     type V3 = glam::DVec3;
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
-    const UNIT_ROUNDOFF: Self = crate::math::UNIT_ROUNDOFF;
+    const UNIT_ROUNDOFF: Self = crate::ground::math::UNIT_ROUNDOFF;
     const SQUARE_ROOT_SPHERE_FORMS: bool = false;
 
     #[inline]
@@ -277,9 +277,9 @@ mod tests {
         }
         half_ulp_of_one::<f64>();
         half_ulp_of_one::<f32>();
-        // γn = n·u/(1 − n·u), the same numbers as the f64 one in crate::math.
+        // γn = n·u/(1 − n·u), the same numbers as the f64 one in crate::ground::math.
         for n in [1, 2, 3, 5, 7, 8] {
-            assert_eq!(<f64 as Float>::gamma(n), crate::math::gamma(n));
+            assert_eq!(<f64 as Float>::gamma(n), crate::ground::math::gamma(n));
             let nu = f64::from(n) * 2f64.powi(-24);
             assert!((f64::from(<f32 as Float>::gamma(n)) - nu / (1.0 - nu)).abs() <= 1e-7 * nu);
         }

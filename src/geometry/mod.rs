@@ -6,6 +6,7 @@
 //! `t` and what is needed to rebuild the point ([`ShapeHit`]); the full [`SurfacePoint`]
 //! (point, error bound, normal) is computed once, for the closest hit only.
 
+pub mod aabb;
 pub mod bounds;
 pub mod cone;
 pub mod crossings;
@@ -18,12 +19,12 @@ pub mod triangle;
 
 use serde::Serialize;
 
-use crate::accel::Aabb;
-use crate::kernels::Kernels;
+use crate::geometry::aabb::Aabb;
 #[cfg(doc)]
-use crate::math::offset_ray_origin;
-use crate::math::{is_finite3, Vec2, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::offset_ray_origin;
+use crate::ground::math::{is_finite3, Vec2, Vec3};
+use crate::ground::ray::Ray;
+use crate::stages::kernels::Kernels;
 
 pub use cone::Cone;
 pub use cylinder::{AxialError, Cylinder};
@@ -211,7 +212,7 @@ impl Shape {
     /// The full surface point for a hit that [`Shape::intersect`] returned.
     #[must_use]
     pub fn surface_point(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
-        self.surface_point_with(ray, hit, &crate::kernels::Robust)
+        self.surface_point_with(ray, hit, &crate::stages::kernels::Robust)
     }
 
     /// [`Shape::surface_point`], with the sphere's normal from the kernels `kernels`.
@@ -388,7 +389,7 @@ pub fn triangle_hit_point(triangle: &Triangle, b: [f64; 3]) -> (Vec3, Vec3) {
     let [p0, p1, p2] = triangle.vertices;
     let point = b[0] * p0 + b[1] * p1 + b[2] * p2;
     let abs_sum = (b[0] * p0).abs() + (b[1] * p1).abs() + (b[2] * p2).abs();
-    (point, crate::math::gamma(7) * abs_sum)
+    (point, crate::ground::math::gamma(7) * abs_sum)
 }
 
 #[cfg(test)]

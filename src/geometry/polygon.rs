@@ -14,8 +14,8 @@
 //! functions here are the tracer's, and [`super::precision`] has their `f32` twins.
 
 use super::float::{Float, Vector3};
-use crate::math::{gamma, max_axis, Vec2, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::{gamma, max_axis, Vec2, Vec3};
+use crate::ground::ray::Ray;
 
 mod error;
 pub use error::PolygonError;

@@ -16,13 +16,13 @@
 use super::float::Float;
 use super::polygon::{self, Polygon, PolygonHit};
 use super::sphere::{self, Sphere};
-use crate::math::Vec3;
-use crate::ray::Ray;
+use crate::ground::math::Vec3;
+use crate::ground::ray::Ray;
 
 /// Unit roundoff of `f32`: u = 2⁻²⁴.
 pub const UNIT_ROUNDOFF_F32: f32 = <f32 as Float>::UNIT_ROUNDOFF;
 
-/// `γn` for `f32` arithmetic (see [`crate::math::gamma`]).
+/// `γn` for `f32` arithmetic (see [`crate::ground::math::gamma`]).
 ///
 /// ```text
 /// γn = n·u / (1 − n·u),   u = 2⁻²⁴
@@ -248,7 +248,7 @@ mod tests {
             let p = Vec3::new(0.1 + 0.19 * f64::from(k), 9.7 - 0.18 * f64::from(k), 0.0);
             let error = f32_spawn_error(p, Vec3::ZERO);
             let d = Vec3::new(0.3, -0.2, 1.0).normalize();
-            let origin = crate::math::offset_ray_origin(p, error, Vec3::Z, d);
+            let origin = crate::ground::math::offset_ray_origin(p, error, Vec3::Z, d);
             let ray = Ray::new(origin, d);
             assert!(intersect_polygon_f32(&ray, &poly, f64::INFINITY).is_none());
         }
@@ -301,7 +301,7 @@ mod tests {
         use crate::geometry::sphere::{
             intersect_sphere_naive, sphere_roots, sphere_roots_naive, sphere_t_min,
         };
-        use crate::robustness::Rng;
+        use crate::ground::rng::Rng;
         let mut rng = Rng::new(0xF10A7);
         let (mut sphere_hits, mut sphere_hits_f32) = (0, 0);
         for _ in 0..4000 {

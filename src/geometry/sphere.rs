@@ -12,8 +12,8 @@
 //! functions here are the tracer's, and [`super::precision`] has their `f32` twins.
 
 use super::float::{Float, Vector3};
-use crate::math::{gamma, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::{gamma, Vec3};
+use crate::ground::ray::Ray;
 
 /// A sphere with centre `c = (xc, yc, zc)` and radius `R > 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -251,7 +251,7 @@ pub fn sphere_hit_point(ray: &Ray, sphere: &Sphere, t: f64) -> (Vec3, Vec3) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::UNIT_ROUNDOFF;
+    use crate::ground::math::UNIT_ROUNDOFF;
 
     fn unit_at(z: f64) -> Sphere {
         Sphere {

@@ -14,8 +14,8 @@
 
 use std::fmt;
 
-use crate::math::{Vec2, Vec3};
-use crate::ray::Ray;
+use crate::ground::math::{Vec2, Vec3};
+use crate::ground::ray::Ray;
 
 /// A triangle `p0 p1 p2`, counter-clockwise seen from the front.
 #[derive(Clone, Debug, PartialEq)]

@@ -8,7 +8,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 
 /// Checks that `path` can be written: its folder exists and it is not a folder itself.
 ///

@@ -3,8 +3,8 @@
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::error::{Error, Result};
-use crate::raytree::PixelTree;
+use crate::ground::error::{Error, Result};
+use crate::record::raytree::PixelTree;
 
 /// A value as pretty JSON text.
 ///

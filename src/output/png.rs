@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use crate::error::{Error, Result};
-use crate::math::{quantize, srgb_encode};
-use crate::render::Image;
+use crate::ground::error::{Error, Result};
+use crate::ground::math::{quantize, srgb_encode};
+use crate::tracer::render::Image;
 
 /// The 8-bit RGB bytes of an image, row by row.
 #[must_use]
@@ -111,7 +111,7 @@ pub fn write_png(image: &Image, path: &Path, srgb: bool) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::Color;
+    use crate::ground::math::Color;
 
     #[test]
     fn bytes_are_the_quantised_channels() {

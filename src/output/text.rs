@@ -2,9 +2,9 @@
 
 use std::fmt::Write;
 
-use crate::math::{Color, Vec3};
-use crate::raytree::{PixelTree, RayNode};
-use crate::recorder::Outcome;
+use crate::ground::math::{Color, Vec3};
+use crate::record::raytree::{PixelTree, RayNode};
+use crate::record::recorder::Outcome;
 
 fn color(c: Color) -> String {
     format!("({:.4}, {:.4}, {:.4})", c.x, c.y, c.z)

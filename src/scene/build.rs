@@ -13,14 +13,14 @@ use super::check::{
 };
 use super::file::{PolygonFile, SceneFile, SphereFile, TextureFile};
 use super::{Object, Scene};
-use crate::camera::Camera;
-use crate::effects::{EffectPlan, Effects};
-use crate::error::Problem;
 use crate::geometry::{Polygon, PolygonError, Shape, Sphere};
-use crate::light::PointLight;
-use crate::material::Material;
-use crate::math::{Vec2, Vec3};
-use crate::texture::Texture;
+use crate::ground::error::Problem;
+use crate::ground::math::{Vec2, Vec3};
+use crate::scene::camera::Camera;
+use crate::scene::effects::{EffectPlan, Effects};
+use crate::scene::light::PointLight;
+use crate::scene::material::Material;
+use crate::scene::texture::Texture;
 
 /// A file's `[x, y, z]` as a vector.
 pub(super) fn vec3(v: [f64; 3]) -> Vec3 {
@@ -261,7 +261,7 @@ pub(super) fn build(
             Some(&m) => Some(m),
             None => {
                 let known = material_index.keys().map(String::as_str);
-                let message = match crate::error::closest(&o.material, known) {
+                let message = match crate::ground::error::closest(&o.material, known) {
                     Some(best) => format!(
                         "unknown material \"{}\", did you mean \"{best}\"?",
                         o.material
@@ -523,7 +523,7 @@ mod tests {
     use super::super::file::MINIMAL;
     use super::super::read::{parse, parse_with};
     use super::*;
-    use crate::error::Error;
+    use crate::ground::error::Error;
 
     #[test]
     fn a_minimal_scene_loads_with_defaults() {

@@ -4,7 +4,7 @@
 //! does not) instead of stopping at the first, each named by its JSON path so that it can
 //! be located in the file afterwards.
 
-use crate::error::Problem;
+use crate::ground::error::Problem;
 
 /// The largest image (width × height) a scene may ask for.
 pub const MAX_PIXELS: u64 = 4096 * 4096;
@@ -158,9 +158,12 @@ impl Checker {
 }
 
 /// `[1, 2.5, -3]` or `2.5`, as the numbers would be written in the file (see
-/// [`crate::error::number`]: `1e308`, not 309 digits).
+/// [`crate::ground::error::number`]: `1e308`, not 309 digits).
 pub(super) fn numbers(values: &[f64]) -> String {
-    let all: Vec<String> = values.iter().map(|&v| crate::error::number(v)).collect();
+    let all: Vec<String> = values
+        .iter()
+        .map(|&v| crate::ground::error::number(v))
+        .collect();
     match all.as_slice() {
         [one] => one.clone(),
         _ => format!("[{}]", all.join(", ")),

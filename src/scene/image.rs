@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use crate::math::Color;
-use crate::texture::ImageTexture;
+use crate::ground::math::Color;
+use crate::scene::texture::ImageTexture;
 
 /// Why an image texture was not loaded, in words for the scene's error at `path`.
 pub(super) type Refusal = String;

@@ -10,7 +10,7 @@ use super::build::vec3;
 use super::check::{Checker, LoadOptions, MAX_COORDINATE};
 use super::file::MeshFile;
 use crate::geometry::{Shape, Triangle};
-use crate::math::{Vec2, Vec3};
+use crate::ground::math::{Vec2, Vec3};
 
 /// The placement of a mesh: `p' = R (s p) + translate`, normals `n' = R n`.
 struct Placement {

@@ -13,25 +13,30 @@
 //! triangles of an OBJ file.
 
 mod build;
+pub mod camera;
 mod check;
+pub mod effects;
 mod file;
 mod image;
+pub mod light;
+pub mod material;
 mod mesh;
 pub mod nff;
 mod read;
 mod shapes;
 pub mod spans;
+pub mod texture;
 mod write;
 
 use std::path::PathBuf;
 
-use crate::camera::Camera;
-use crate::effects::{Effect, EffectPlan, Effects};
-use crate::error::Problem;
 use crate::geometry::Shape;
-use crate::light::PointLight;
-use crate::material::Material;
-use crate::math::Color;
+use crate::ground::error::Problem;
+use crate::ground::math::Color;
+use crate::scene::camera::Camera;
+use crate::scene::effects::{Effect, EffectPlan, Effects};
+use crate::scene::light::PointLight;
+use crate::scene::material::Material;
 
 pub use check::{
     LoadOptions, MAX_COEFFICIENT, MAX_COORDINATE, MAX_DEPTH_LIMIT, MAX_INTENSITY, MAX_IOR,
@@ -72,7 +77,7 @@ pub struct Scene {
     /// Rays whose weight falls below this are not traced (the lecture's MinWeight).
     pub min_weight: f64,
     /// The most rays one pixel may trace, all kinds and samples together; branches beyond
-    /// it are not traced ([`crate::recorder::Outcome::Budget`]).
+    /// it are not traced ([`crate::record::recorder::Outcome::Budget`]).
     pub max_rays: u64,
     /// The effects simulated, and why the others are off.
     pub effects: EffectPlan,
@@ -139,7 +144,7 @@ impl Scene {
             .map(|p| (p.clone(), "the scene file".to_string()))
             .collect();
         for m in &self.materials {
-            if let Some(crate::texture::Texture::Image(image)) = &m.texture {
+            if let Some(crate::scene::texture::Texture::Image(image)) = &m.texture {
                 inputs.push((
                     image.path.clone(),
                     format!("the texture of material \"{}\"", m.name),

@@ -12,7 +12,7 @@ use super::check::LoadOptions;
 use super::file::SceneFile;
 use super::spans::{self, Spans};
 use super::Scene;
-use crate::error::{Error, Problem, Result};
+use crate::ground::error::{Error, Problem, Result};
 
 /// Reads and checks the scene file at `path`: JSON, or NFF when its name ends in `.nff`
 /// ([`super::nff`]).
@@ -68,7 +68,7 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
             line,
             column,
             message: "the file is not UTF-8 text; save it as UTF-8".into(),
-            snippet: crate::error::snippet(&lossy, line, column, 1),
+            snippet: crate::ground::error::snippet(&lossy, line, column, 1),
         }
     })
 }
@@ -146,7 +146,7 @@ fn locate(mut problems: Vec<Problem>, text: &str, spans: &Spans) -> Vec<Problem>
             problem.line = line;
             problem.column = column;
             problem.snippet =
-                crate::error::snippet(text, line, column, char_len(text, &span.value));
+                crate::ground::error::snippet(text, line, column, char_len(text, &span.value));
         }
     }
     problems.sort_by_key(|p| (p.line == 0, p.line, p.column));
@@ -174,7 +174,7 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             line,
             column,
             message: "a scene is a JSON object {...} (see scenes/README.md)".into(),
-            snippet: crate::error::snippet(text, line, column, 1),
+            snippet: crate::ground::error::snippet(text, line, column, 1),
         };
     }
     if raw.starts_with("missing field") && json_path == "." {
@@ -190,7 +190,7 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             message: format!(
                 "{raw}: the scene has no \"{field}\"; add it to this object (see scenes/README.md)"
             ),
-            snippet: crate::error::snippet(text, line, column, 1),
+            snippet: crate::ground::error::snippet(text, line, column, 1),
         };
     }
     if json_path == "." || (syntax && raw != "number out of range") {
@@ -224,7 +224,7 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             line,
             column,
             message,
-            snippet: crate::error::snippet(text, line, column, 1),
+            snippet: crate::ground::error::snippet(text, line, column, 1),
         };
     }
     let spans = Spans::scan(text);
@@ -281,7 +281,7 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
         column,
         json_path,
         message,
-        snippet: crate::error::snippet(text, line, column, length),
+        snippet: crate::ground::error::snippet(text, line, column, length),
     }
 }
 
@@ -292,7 +292,7 @@ fn suggest(message: &str) -> String {
     match quoted.split_first() {
         Some((word, known)) => {
             let what = message.split(" `").next().unwrap_or("unknown name");
-            match crate::error::closest(word, known.iter().copied()) {
+            match crate::ground::error::closest(word, known.iter().copied()) {
                 Some(best) => format!("{what} `{word}`, did you mean `{best}`?"),
                 None => message.to_string(),
             }

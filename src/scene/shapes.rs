@@ -6,7 +6,7 @@ use super::build::vec3;
 use super::check::{Checker, MAX_COORDINATE};
 use super::file::{ConeFile, CylinderFile, ObjectFile, TriangleFile};
 use crate::geometry::{AxialError, Cone, Cylinder, Shape, Triangle, TriangleError};
-use crate::math::Vec2;
+use crate::ground::math::Vec2;
 
 /// The shape of an object that has a `triangle`, `cylinder` or `cone` field.
 pub(super) fn build_other(o: &ObjectFile, at: &str, check: &mut Checker) -> Option<Shape> {

@@ -6,7 +6,7 @@
 use std::fmt::Write;
 
 use super::file::SceneFile;
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 
 fn json<T: serde::Serialize>(value: &T) -> Result<String> {
     serde_json::to_string(value)

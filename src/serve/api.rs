@@ -28,15 +28,15 @@ use super::query::{ApiError, Query};
 use super::settings::{is_setting, Settings, NAMES};
 use super::steps::node_steps;
 use super::Context;
-use crate::aov::{paint, AovKind};
-use crate::effects::Effect;
 use crate::geometry::Shape;
-use crate::math::quantize;
+use crate::ground::math::quantize;
 use crate::output::text::node_line;
-use crate::raytree::{PixelTree, RayNode};
-use crate::recorder::Outcome;
-use crate::render::trace_pixels;
+use crate::record::raytree::{PixelTree, RayNode};
+use crate::record::recorder::Outcome;
+use crate::scene::effects::Effect;
 use crate::scene::Scene;
+use crate::teach::aov::{paint, AovKind};
+use crate::tracer::render::trace_pixels;
 
 /// An answer: status, content type and body.
 #[derive(Clone, Debug, PartialEq)]
@@ -199,7 +199,7 @@ fn scene_info(ctx: &Context, q: &Query) -> Result<Reply, ApiError> {
     let snapshot = ctx.state.snapshot();
     let scene = &*snapshot.scene;
     // A textured material is shown in its texture's mean colour.
-    let flat = crate::stages::hit_or_miss(scene);
+    let flat = crate::teach::strip::hit_or_miss(scene);
     let objects: Vec<_> = scene
         .objects
         .iter()
@@ -244,7 +244,7 @@ fn scene_info(ctx: &Context, q: &Query) -> Result<Reply, ApiError> {
             .collect::<Vec<_>>(),
         "limits": {"max_depth": crate::scene::MAX_DEPTH_LIMIT,
                    "samples": super::settings::MAX_SAMPLES,
-                   "aa_depth": crate::sampling::MAX_ADAPTIVE_DEPTH,
+                   "aa_depth": crate::stages::sampling::MAX_ADAPTIVE_DEPTH,
                    "tree_rays": ctx.tree_max_rays},
         "aov": AovKind::ALL.map(AovKind::name),
     })))
@@ -371,7 +371,7 @@ fn tree(ctx: &Context, q: &Query) -> Result<Reply, ApiError> {
         .filter(|&id| tree.nodes().any(|n| n.id == id))
         .unwrap_or(1);
     let steps = node_steps(&settings.tracer(&scene), &tree, id)
-        .map(|e| json!({"node": id, "text": crate::explain::to_text(&e)}));
+        .map(|e| json!({"node": id, "text": crate::teach::explain::to_text(&e)}));
     let nodes = tree.nodes().count();
     let over_budget = tree.nodes().any(|n| n.outcome == Outcome::Budget);
     let info: Vec<_> = tree
@@ -448,7 +448,7 @@ fn explain_node(ctx: &Context, q: &Query) -> Result<Reply, ApiError> {
     })?;
     Ok(Reply::json(&json!({
         "node": id,
-        "text": crate::explain::to_text(&steps),
+        "text": crate::teach::explain::to_text(&steps),
         "steps": steps.steps,
     })))
 }

@@ -1,5 +1,5 @@
 //! The compare view's diff: two trees of one pixel under two settings, compared by
-//! [`crate::diff::diff_trees`], the comparison `whitted diff` and the coursework grader use.
+//! [`crate::teach::diff::diff_trees`], the comparison `whitted diff` and the coursework grader use.
 //!
 //! Rays are matched by their place in the tree (children by kind, shadow rays by light),
 //! not by their number: cutting one branch renumbers every ray after it, while a ray's
@@ -8,9 +8,9 @@
 
 use serde::Serialize;
 
-use crate::diff::{diff_trees, Difference, Quantity, Tolerances, Value};
-use crate::math::Color;
-use crate::raytree::PixelTree;
+use crate::ground::math::Color;
+use crate::record::raytree::PixelTree;
+use crate::teach::diff::{diff_trees, Difference, Quantity, Tolerances, Value};
 
 /// The most differences one answer lists (the count says how many there are in all).
 pub const MAX_LISTED: usize = 500;
@@ -94,8 +94,8 @@ pub fn compare_trees(a: &PixelTree, b: &PixelTree) -> CompareDiff {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::recorder::Outcome;
-    use crate::render::trace_pixels;
+    use crate::record::recorder::Outcome;
+    use crate::tracer::render::trace_pixels;
     use crate::tracer::Tracer;
 
     fn tree(max_depth: u32) -> PixelTree {

@@ -16,9 +16,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::settings::Settings;
-use crate::aov::{AovRecorder, PixelCounts};
-use crate::math::Color;
+use crate::ground::math::Color;
 use crate::scene::Scene;
+use crate::teach::aov::{AovRecorder, PixelCounts};
 
 /// The number of render slots.
 pub const SLOTS: usize = 2;
@@ -280,9 +280,9 @@ mod tests {
             .unwrap();
         assert_eq!(generation, second);
         let applied = shallow.apply(&scene, u64::MAX);
-        let (image, _) = crate::render::render::<crate::NoRecorder>(
+        let (image, _) = crate::tracer::render::render::<crate::record::recorder::NoRecorder>(
             &Tracer::new(&applied),
-            crate::render::RenderOptions::default(),
+            crate::tracer::render::RenderOptions::default(),
         )
         .unwrap();
         assert_eq!(colors, image.pixels, "the same image as whitted render");

@@ -34,7 +34,7 @@ use std::sync::mpsc::{sync_channel, Receiver, TrySendError};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
-use crate::error::{Error, Result};
+use crate::ground::error::{Error, Result};
 use crate::scene::LoadOptions;
 
 use api::Reply;

@@ -111,7 +111,7 @@ impl Query {
         match self.pairs.iter().find(|(k, _)| !known(k)) {
             None => Ok(()),
             Some((key, _)) => Err(ApiError::bad(
-                match crate::error::closest(key, names.iter().copied()) {
+                match crate::ground::error::closest(key, names.iter().copied()) {
                     Some(best) => format!("unknown parameter \"{key}\", did you mean \"{best}\"?"),
                     None => format!(
                         "unknown parameter \"{key}\"; expected one of {}",

@@ -7,12 +7,12 @@ use clap::ValueEnum;
 use serde::Serialize;
 
 use super::query::{ApiError, Query};
-use crate::effects::{Effect, Effects};
 use crate::geometry::KernelChoice;
-use crate::sampling::{
+use crate::scene::effects::{Effect, Effects};
+use crate::scene::{Scene, MAX_DEPTH_LIMIT};
+use crate::stages::sampling::{
     Antialiasing, Sampling, DEFAULT_ADAPTIVE_DEPTH, DEFAULT_ADAPTIVE_THRESHOLD, MAX_ADAPTIVE_DEPTH,
 };
-use crate::scene::{Scene, MAX_DEPTH_LIMIT};
 use crate::tracer::Tracer;
 
 /// The largest `samples` (an N×N grid), as on the command line.

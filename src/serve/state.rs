@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, PoisonError, RwLock};
 use std::time::{Duration, SystemTime};
 
-use crate::error::Result;
+use crate::ground::error::Result;
 use crate::scene::{self, LoadOptions, Scene};
 
 /// How often the scene file is looked at.

@@ -9,9 +9,9 @@
 
 use std::collections::HashSet;
 
-use crate::diff::ray_label;
-use crate::explain::{explain, Explanation};
-use crate::raytree::{PixelTree, RayNode};
+use crate::record::raytree::{PixelTree, RayNode};
+use crate::teach::diff::ray_label;
+use crate::teach::explain::{explain, Explanation};
 use crate::tracer::Tracer;
 
 /// Where a node stands: its path as `explain` names it, and its parent's.
@@ -104,9 +104,9 @@ pub fn node_steps(tracer: &Tracer<'_>, tree: &PixelTree, id: u32) -> Option<Expl
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::trace_pixels;
+    use crate::tracer::render::trace_pixels;
 
-    fn glass_pixel() -> (crate::Scene, PixelTree) {
+    fn glass_pixel() -> (crate::scene::Scene, PixelTree) {
         let scene = crate::scene::load(std::path::Path::new("scenes/glass-cube.json")).unwrap();
         let tree = trace_pixels(&Tracer::new(&scene), &[(160, 60)]).remove(0);
         (scene, tree)
@@ -138,8 +138,8 @@ mod tests {
             let full = explain(&tracer, &tree).ray(&tree, id).unwrap();
             assert!(!steps.steps.is_empty(), "#{id} has steps");
             assert_eq!(
-                crate::explain::to_text(&steps),
-                crate::explain::to_text(&full),
+                crate::teach::explain::to_text(&steps),
+                crate::teach::explain::to_text(&full),
                 "#{id}"
             );
         }

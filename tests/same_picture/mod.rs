@@ -6,12 +6,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use whitted::accel::AccelChoice;
 use whitted::geometry::KernelChoice;
 use whitted::output::png;
-use whitted::recorder::NoRecorder;
-use whitted::render::{render, trace_pixels, RenderOptions};
-use whitted::stats::Stats;
+use whitted::record::recorder::NoRecorder;
+use whitted::record::stats::Stats;
+use whitted::search::AccelChoice;
+use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Scene, Tracer};
 
 pub const ALL_KERNELS: [KernelChoice; 4] = [

@@ -1,5 +1,5 @@
 //! Test-only: every kernel written out by hand in each precision, line by line, sharing
-//! nothing with the generic kernels but `crate::math`'s helpers: `f64` on glam's `DVec3`,
+//! nothing with the generic kernels but `crate::ground::math`'s helpers: `f64` on glam's `DVec3`,
 //! `f32` on glam's `Vec3`. The tests in
 //! [`super`] check that the generic kernels, instantiated for `f64` and `f32`, give the same
 //! bits as these on a seeded set of rays, so that a change to a generic kernel that moves
@@ -9,8 +9,8 @@ use glam::Vec3 as Vec3f;
 
 use crate::geometry::polygon::{Polygon, PolygonHit, NAIVE_PARALLEL_EPSILON};
 use crate::geometry::sphere::Sphere;
-use crate::math::{gamma, max_axis, permute, Vec3, UNIT_ROUNDOFF};
-use crate::ray::Ray;
+use crate::ground::math::{gamma, max_axis, permute, Vec3, UNIT_ROUNDOFF};
+use crate::ground::ray::Ray;
 
 pub fn sphere_roots(ray: &Ray, sphere: &Sphere) -> Option<(f64, f64)> {
     let d = ray.direction;

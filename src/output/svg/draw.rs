@@ -5,8 +5,8 @@
 //! legend all use them, so the same ray kind has the same colour and the same number reads
 //! the same everywhere in the picture.
 
-use crate::math::Color;
-use crate::ray::RayKind;
+use crate::ground::math::Color;
+use crate::ground::ray::RayKind;
 
 /// The colour each kind of ray is drawn in.
 #[must_use]

@@ -6,8 +6,8 @@
 
 use std::fmt::Write;
 
-use crate::ray::RayKind;
-use crate::raytree::PixelTree;
+use crate::ground::ray::RayKind;
+use crate::record::raytree::PixelTree;
 
 use super::draw::{c, escape, kind_color, rgb, triple};
 use super::MARGIN;

@@ -30,7 +30,7 @@ mod tree;
 
 use std::fmt::Write;
 
-use crate::raytree::PixelTree;
+use crate::record::raytree::PixelTree;
 use crate::scene::Scene;
 
 pub use draw::{escape, kind_color};
@@ -172,7 +172,10 @@ mod tests {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
         let scene = crate::scene::load(&path).unwrap();
         let tracer = crate::tracer::Tracer::new(&scene);
-        tree_svg(&crate::render::trace_pixels(&tracer, &[(x, y)])[0], &scene)
+        tree_svg(
+            &crate::tracer::render::trace_pixels(&tracer, &[(x, y)])[0],
+            &scene,
+        )
     }
 
     #[test]

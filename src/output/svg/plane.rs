@@ -6,9 +6,9 @@
 //! about pixels; the views in `slice` scale it onto the page.
 
 use crate::geometry::KernelChoice;
-use crate::math::Vec3;
-use crate::ray::{Ray, RayKind};
-use crate::recorder::Outcome;
+use crate::ground::math::Vec3;
+use crate::ground::ray::{Ray, RayKind};
+use crate::record::recorder::Outcome;
 use crate::scene::Scene;
 
 use super::tree::Placed;

@@ -10,9 +10,9 @@
 use std::fmt::Write;
 
 use crate::geometry::Shape;
-use crate::math::Color;
-use crate::ray::RayKind;
-use crate::raytree::PixelTree;
+use crate::ground::math::Color;
+use crate::ground::ray::RayKind;
+use crate::record::raytree::PixelTree;
 use crate::scene::Scene;
 
 use super::draw::{c, escape, kind_color, rgb, short};
@@ -293,7 +293,7 @@ fn slice_view(
             // Not drawn in the slice yet: the tube's section is an ellipse or two lines.
             Shape::Cylinder(_) | Shape::Cone(_) => {}
             Shape::Polygon(_) | Shape::Triangle(_) => {
-                let vertices: &[crate::math::Vec3] = match &object.shape {
+                let vertices: &[crate::ground::math::Vec3] = match &object.shape {
                     Shape::Triangle(triangle) => &triangle.vertices,
                     Shape::Polygon(polygon) => &polygon.vertices,
                     _ => &[],

@@ -8,9 +8,9 @@
 
 use std::fmt::Write;
 
-use crate::ray::RayKind;
-use crate::raytree::RayNode;
-use crate::recorder::Outcome;
+use crate::ground::ray::RayKind;
+use crate::record::raytree::RayNode;
+use crate::record::recorder::Outcome;
 use crate::scene::Scene;
 
 use super::draw::{

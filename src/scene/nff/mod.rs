@@ -34,7 +34,7 @@ use super::file::{
     SceneFile, SphereFile, TriangleFile,
 };
 use super::Scene;
-use crate::error::{Error, Problem, Result};
+use crate::ground::error::{Error, Problem, Result};
 
 /// The keywords of NFF, in the order the format lists them.
 pub const KEYWORDS: [&str; 8] = ["v", "b", "l", "f", "c", "s", "p", "pp"];
@@ -80,7 +80,7 @@ impl<'t> Reader<'t> {
             line: pos.line,
             column: pos.column,
             message,
-            snippet: crate::error::snippet(self.text, pos.line, pos.column, pos.length),
+            snippet: crate::ground::error::snippet(self.text, pos.line, pos.column, pos.length),
         }
     }
 
@@ -88,7 +88,8 @@ impl<'t> Reader<'t> {
         let mut problem = Problem::new(label, message);
         problem.line = pos.line;
         problem.column = pos.column;
-        problem.snippet = crate::error::snippet(self.text, pos.line, pos.column, pos.length);
+        problem.snippet =
+            crate::ground::error::snippet(self.text, pos.line, pos.column, pos.length);
         self.warnings.push(problem);
     }
 
@@ -193,7 +194,7 @@ impl<'t> Reader<'t> {
                         .iter()
                         .map(|k| format!("`{k}`"))
                         .collect::<Vec<_>>();
-                    let hint = match crate::error::closest(other, KEYWORDS) {
+                    let hint = match crate::ground::error::closest(other, KEYWORDS) {
                         Some(best) => format!(", did you mean `{best}`?"),
                         None => String::new(),
                     };
@@ -235,7 +236,7 @@ impl<'t> Reader<'t> {
             match token {
                 Some(t) if t.text == label => {}
                 Some(t) => {
-                    let hint = match crate::error::closest(t.text, [label]) {
+                    let hint = match crate::ground::error::closest(t.text, [label]) {
                         Some(_) => ", a misspelling of it?",
                         None => "",
                     };
@@ -431,7 +432,7 @@ impl<'t> Reader<'t> {
                 for k in 0..n {
                     vertices.push(self.numbers(&mut record, "p", format_args!("vertex {k}"))?);
                 }
-                let points: Vec<crate::math::Vec3> =
+                let points: Vec<crate::ground::math::Vec3> =
                     vertices.iter().copied().map(super::build::vec3).collect();
                 let concave = matches!(
                     crate::geometry::Polygon::new(points, None),
@@ -459,7 +460,7 @@ impl<'t> Reader<'t> {
                 }
                 // A patch of more than three vertices is a fan of triangles around vertex 0,
                 // which covers it only when it is convex.
-                let points: Vec<crate::math::Vec3> =
+                let points: Vec<crate::ground::math::Vec3> =
                     corners.iter().map(|c| super::build::vec3(c.0)).collect();
                 if n > 3
                     && matches!(

@@ -3,7 +3,7 @@
 //! them (`` `s` radius ``, `` `p` vertex 3 ``).
 
 use super::lexer::Pos;
-use crate::error::Problem;
+use crate::ground::error::Problem;
 
 /// One record's tokens: the keyword and the numbers after it.
 #[derive(Clone, Debug, Default)]
@@ -127,7 +127,8 @@ impl Spots {
             if let Some((pos, label)) = self.find(&problem.json_path) {
                 problem.line = pos.line;
                 problem.column = pos.column;
-                problem.snippet = crate::error::snippet(text, pos.line, pos.column, pos.length);
+                problem.snippet =
+                    crate::ground::error::snippet(text, pos.line, pos.column, pos.length);
                 problem.json_path = label;
             }
         }

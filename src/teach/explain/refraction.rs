@@ -1,0 +1,169 @@
+//! The refraction stage (`--stage refraction`): the refraction ray's weight, Snell's law,
+//! the radicand that decides total internal reflection and the refracted direction, or why
+//! the ray is not traced (slides 25-26). Lesson `07-refraction.md` goes with it.
+
+use crate::ground::math::Vec3;
+use crate::record::raytree::RayNode;
+use crate::record::recorder::Outcome;
+use crate::scene::material::Material;
+use crate::stages::refraction::refraction_radicand;
+
+use super::format::{num, signed_term, values, vec3};
+use super::formulas::formula;
+use super::step::calc;
+use super::walk::{At, Walker};
+use super::Stage;
+
+impl Walker<'_> {
+    /// The refraction ray `refraction` of `node`, or why the surface has none.
+    pub(super) fn refraction(
+        &mut self,
+        node: &RayNode,
+        refraction: Option<&RayNode>,
+        at: &At<'_>,
+        material: &Material,
+    ) {
+        if let Some(child) = refraction {
+            self.refraction_step(node, child, at, material);
+        } else {
+            let step = self.push(
+                at,
+                Stage::Refraction,
+                None,
+                "refraction".to_string(),
+                Vec::new(),
+            );
+            step.verdict = Some("Kt = 0: the surface is opaque, no refraction ray".to_string());
+        }
+    }
+
+    pub(super) fn refraction_step(
+        &mut self,
+        node: &RayNode,
+        child: &RayNode,
+        at: &At<'_>,
+        material: &Material,
+    ) {
+        let Some(hit) = &node.hit else { return };
+        let d = node.direction.unwrap_or(Vec3::Z);
+        let n = hit.normal;
+        let fw = formula("recursion.weight");
+        let mut calcs = vec![calc(
+            fw,
+            fw.line("weight' = weight · Kt"),
+            format!("{} · {}", num(node.weight), signed_term(material.kt)),
+            num(child.weight),
+            vec![child.weight],
+        )];
+        let title = format!("the refraction ray #{}", child.id);
+        let Some(snell) = child.snell else {
+            let verdict = self.cut_reason(child, "Kt", material.kt, node.weight);
+            let step = self.push(at, Stage::Refraction, Some(fw), title, calcs);
+            step.about = Some(child.id);
+            step.verdict = Some(verdict);
+            return;
+        };
+        let side = if hit.inside {
+            "leaving the object"
+        } else {
+            "entering the object"
+        };
+        let eta_r = snell.eta_i / snell.eta_t;
+        let i = -d;
+        let cos_i = n.dot(i);
+        let k = refraction_radicand(cos_i, eta_r);
+        let fe = formula("refraction.indices");
+        calcs.push(calc(
+            fe,
+            fe.text,
+            format!(
+                "{}, {}, {} / {}",
+                num(snell.eta_i),
+                num(snell.eta_t),
+                num(snell.eta_i),
+                signed_term(snell.eta_t)
+            ),
+            num(eta_r),
+            vec![snell.eta_i, snell.eta_t, eta_r],
+        ));
+        let fc = formula("refraction.cos_i");
+        calcs.push(calc(
+            fc,
+            fc.text,
+            format!("{} · {}", vec3(n), vec3(i)),
+            num(cos_i),
+            vec![cos_i],
+        ));
+        let fk = formula("refraction.radicand");
+        calcs.push(calc(
+            fk,
+            fk.text,
+            format!("1 − {}² (1 − {}²)", signed_term(eta_r), signed_term(cos_i)),
+            num(k),
+            vec![k],
+        ));
+        let mut note = (k != snell.radicand)
+            .then(|| format!("the tracer's radicand: {}", num(snell.radicand)));
+        let verdict = if child.outcome == Outcome::TotalInternalReflection {
+            format!(
+                "{side}: k = {} < 0, total internal reflection: no refraction ray; its share Kt goes to the reflection ray",
+                num(k)
+            )
+        } else if child.outcome.is_not_traced() {
+            self.cut_reason(child, "Kt", material.kt, node.weight)
+        } else {
+            let ft = formula("refraction.direction");
+            let t = ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).normalize();
+            calcs.push(calc(
+                ft,
+                ft.text,
+                format!(
+                    "[{}·{} − √{}] {} − {}·{}",
+                    num(eta_r),
+                    signed_term(cos_i),
+                    num(k),
+                    vec3(n),
+                    signed_term(eta_r),
+                    vec3(i)
+                ),
+                vec3(t),
+                values(t),
+            ));
+            let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
+            let cos_t = -t.dot(n);
+            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+            let (left, right) = (snell.eta_i * sin_i, snell.eta_t * sin_t);
+            let fs = formula("refraction.snell");
+            calcs.push(calc(
+                fs,
+                fs.text,
+                format!(
+                    "{} · {} = {} · {}",
+                    num(snell.eta_i),
+                    signed_term(sin_i),
+                    num(snell.eta_t),
+                    signed_term(sin_t)
+                ),
+                format!("{} = {}", num(left), num(right)),
+                vec![left, right],
+            ));
+            if let Some(traced) = child
+                .direction
+                .filter(|&traced| (traced - t).length() > 1e-12)
+            {
+                note = Some(format!("the tracer's T = {}", vec3(traced)));
+            }
+            format!("{side}: k = {} ≥ 0, the refraction ray is traced", num(k))
+        };
+        let step = self.push(
+            at,
+            Stage::Refraction,
+            Some(formula("refraction.direction")),
+            title,
+            calcs,
+        );
+        step.about = Some(child.id);
+        step.verdict = Some(verdict);
+        step.note = note;
+    }
+}

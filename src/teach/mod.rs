@@ -1,0 +1,16 @@
+//! The teaching tools: what the command line and the page show about a render beyond the
+//! picture itself.
+//!
+//! [`explain`] works one pixel out formula by formula; [`strip`] renders the scene stage
+//! by stage; [`aov`] paints whole-image views (depth, rays, cuts); [`diff`] compares two
+//! ray trees or two pictures; [`cost`] measures what accuracy costs in time;
+//! [`robustness`] runs the catalogue of numerical hard cases; [`accelerators`] compares
+//! the searches for hits.
+
+pub mod accelerators;
+pub mod aov;
+pub mod cost;
+pub mod diff;
+pub mod explain;
+pub mod robustness;
+pub mod strip;

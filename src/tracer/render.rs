@@ -1,0 +1,266 @@
+//! The whole image: every pixel traced, rows in parallel.
+
+use rayon::prelude::*;
+
+use crate::ground::error::{Error, Result};
+use crate::ground::math::Color;
+use crate::record::raytree::{PixelTree, TreeRecorder};
+use crate::record::recorder::MergeRecorder;
+use crate::tracer::Tracer;
+
+/// A rendered image of linear colours, row-major, the top row first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` colours.
+    pub pixels: Vec<Color>,
+}
+
+impl Image {
+    /// The colour of pixel `(x, y)`.
+    ///
+    /// # Panics
+    /// If `(x, y)` is outside the image.
+    #[must_use]
+    pub fn get(&self, x: u32, y: u32) -> Color {
+        self.pixels[(y * self.width + x) as usize]
+    }
+}
+
+/// How to run a render.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RenderOptions {
+    /// Worker threads; `None` uses every core.
+    pub threads: Option<usize>,
+    /// Show a progress bar on stderr (only drawn when stderr is a terminal).
+    pub progress: bool,
+}
+
+/// The most blocks of rows a render splits the image into, each traced with its own
+/// recorder: one row per block up to 4096 rows, so that a tall image does not need a
+/// recorder per row.
+const MAX_BLOCKS: u32 = 4096;
+
+/// A buffer of `count` black pixels, or an error if the memory for it cannot be had (the
+/// request is refused before anything is written, rather than aborting the process).
+///
+/// # Errors
+/// [`Error::Usage`] naming the size and the options that make it smaller.
+pub fn allocate_pixels(count: u64) -> Result<Vec<Color>> {
+    let bytes = count.saturating_mul(std::mem::size_of::<Color>() as u64);
+    let refuse = || {
+        Error::Usage(format!(
+            "cannot allocate {count} pixels for the image ({:.1} GB); make it smaller with \
+             --width and --height",
+            bytes as f64 / 1e9
+        ))
+    };
+    let count = usize::try_from(count).map_err(|_| refuse())?;
+    let mut pixels = Vec::new();
+    pixels.try_reserve_exact(count).map_err(|_| refuse())?;
+    pixels.resize(count, Color::ZERO);
+    Ok(pixels)
+}
+
+/// Renders every pixel with `tracer`, recording into a fresh `R` per block of rows (one
+/// row per block for images up to 4096 rows); the blocks' recorders are merged in order, so
+/// the result does not depend on the thread count. The image is allocated once, before any
+/// pixel is traced, and each block writes its own rows in place.
+///
+/// # Errors
+/// [`Error::Usage`] if the image cannot be allocated or the thread pool cannot be built.
+pub fn render<R: MergeRecorder>(tracer: &Tracer<'_>, options: RenderOptions) -> Result<(Image, R)> {
+    let camera = &tracer.scene.camera;
+    let (width, height) = (camera.width, camera.height);
+    let mut pixels = allocate_pixels(u64::from(width) * u64::from(height))?;
+    let rows_per_block = height.div_ceil(MAX_BLOCKS).max(1);
+    let block_len = (rows_per_block as usize * width as usize).max(1);
+    let bar = Progress::new(
+        options.progress,
+        u64::from(height),
+        "{bar:40} {pos}/{len} rows {elapsed_precise} (eta {eta})",
+    );
+    let work = || {
+        pixels
+            .par_chunks_mut(block_len)
+            .enumerate()
+            .map(|(block, colors)| {
+                let mut recorder = R::default();
+                let y0 = block as u32 * rows_per_block;
+                for (i, color) in colors.iter_mut().enumerate() {
+                    let (x, y) = (
+                        (i % width as usize) as u32,
+                        y0 + (i / width as usize) as u32,
+                    );
+                    *color = tracer.trace_pixel(x, y, &mut recorder);
+                }
+                bar.inc_by((colors.len() / width.max(1) as usize) as u64);
+                recorder
+            })
+            .collect::<Vec<R>>()
+    };
+    let recorders = in_pool(options.threads, work)?;
+    bar.finish();
+    let mut total = R::default();
+    for recorder in recorders {
+        total.merge(recorder);
+    }
+    Ok((
+        Image {
+            width,
+            height,
+            pixels,
+        },
+        total,
+    ))
+}
+
+/// A progress bar on stderr, drawn only when asked for, when stderr is a terminal and when
+/// the command line (feature `cli`) is built; otherwise it does nothing.
+pub(crate) struct Progress {
+    #[cfg(feature = "cli")]
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    /// A bar of `steps` steps drawn with the indicatif `template`, if `wanted`.
+    #[cfg_attr(not(feature = "cli"), allow(unused_variables))]
+    pub(crate) fn new(wanted: bool, steps: u64, template: &str) -> Self {
+        #[cfg(feature = "cli")]
+        {
+            use std::io::IsTerminal;
+            let bar = (wanted && std::io::stderr().is_terminal()).then(|| {
+                let bar = indicatif::ProgressBar::new(steps);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(template)
+                        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                );
+                bar
+            });
+            Self { bar }
+        }
+        #[cfg(not(feature = "cli"))]
+        Self {}
+    }
+
+    /// One step done.
+    pub(crate) fn inc(&self) {
+        self.inc_by(1);
+    }
+
+    /// `steps` steps done.
+    #[cfg_attr(not(feature = "cli"), allow(unused_variables))]
+    pub(crate) fn inc_by(&self, steps: u64) {
+        #[cfg(feature = "cli")]
+        if let Some(bar) = &self.bar {
+            bar.inc(steps);
+        }
+    }
+
+    /// Shows `message` beside the bar.
+    #[cfg_attr(not(feature = "cli"), allow(unused_variables))]
+    pub(crate) fn message(&self, message: String) {
+        #[cfg(feature = "cli")]
+        if let Some(bar) = &self.bar {
+            bar.set_message(message);
+        }
+    }
+
+    /// Removes the bar.
+    pub(crate) fn finish(&self) {
+        #[cfg(feature = "cli")]
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Runs `work` on a pool of `threads` worker threads (`None`: rayon's global pool, one per
+/// core).
+///
+/// # Errors
+/// [`Error::Usage`] if the thread pool cannot be built.
+fn in_pool<T: Send>(threads: Option<usize>, work: impl FnOnce() -> T + Send) -> Result<T> {
+    match threads {
+        Some(threads) => Ok(rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::Usage(format!("cannot start {threads} threads: {e}")))?
+            .install(work)),
+        None => Ok(work()),
+    }
+}
+
+/// The most tree nodes one chunk of [`stream_trees`] may hold at once, in the worst case
+/// the scene allows: with about 700 bytes of JSON per node, some 70 MB.
+pub const STREAM_CHUNK_NODES: u64 = 100_000;
+
+/// The largest chunk of pixels [`stream_trees`] traces at once.
+const STREAM_CHUNK_PIXELS: u64 = 1024;
+
+/// Writes the ray tree of every pixel of the rectangle `(x0, y0)`–`(x1, y1)` (inclusive)
+/// to `out` as JSON Lines, one pixel per line, in image order (row by row, left to right),
+/// each traced exactly as [`render`] traces it.
+///
+/// The pixels are traced in parallel in chunks; each tree is turned into its line as soon
+/// as it is traced and the chunk's lines are written in order, so memory holds one chunk,
+/// not the region, and the file is the same for any thread count. A chunk holds at most
+/// [`STREAM_CHUNK_NODES`] nodes in the scene's worst case (and never fewer than one pixel,
+/// whose tree `max_tree_nodes` bounds): each tree over `max_tree_nodes` nodes is an error,
+/// found before it is recorded.
+///
+/// # Errors
+/// [`Error::Usage`] for a tree over `max_tree_nodes` nodes or a thread pool that cannot be
+/// built; [`Error::Write`] if `out` fails.
+pub fn stream_trees(
+    tracer: &Tracer<'_>,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    max_tree_nodes: u64,
+    threads: Option<usize>,
+    out: &mut (dyn std::io::Write + Send),
+) -> Result<()> {
+    let width = u64::from(x1 - x0) + 1;
+    let count = width * (u64::from(y1 - y0) + 1);
+    let bound = crate::tracer::budget::worst_case_per_pixel(tracer.scene, tracer.sampling).nodes;
+    let check = bound > max_tree_nodes as f64;
+    let per_pixel = bound.clamp(1.0, max_tree_nodes as f64);
+    let chunk = ((STREAM_CHUNK_NODES as f64 / per_pixel) as u64).clamp(1, STREAM_CHUNK_PIXELS);
+    let pixel = |i: u64| (x0 + (i % width) as u32, y0 + (i / width) as u32);
+    let line = |i: u64| -> Result<String> {
+        let (x, y) = pixel(i);
+        if check {
+            crate::tracer::budget::check_tree_sizes(tracer, [(x, y)], max_tree_nodes)?;
+        }
+        let mut recorder = TreeRecorder::new(tracer.scene);
+        tracer.trace_pixel(x, y, &mut recorder);
+        crate::output::json::to_json_lines(&recorder.trees)
+    };
+    in_pool(threads, || -> Result<()> {
+        let mut start = 0;
+        while start < count {
+            let end = (start + chunk).min(count);
+            let lines: Vec<Result<String>> = (start..end).into_par_iter().map(line).collect();
+            for text in lines {
+                out.write_all(text?.as_bytes()).map_err(|e| Error::Write {
+                    path: "<tree-jsonl>".into(),
+                    message: e.to_string(),
+                })?;
+            }
+            start = end;
+        }
+        Ok(())
+    })?
+}
+
+/// The ray trees of the given pixels, traced exactly as [`render`] traces them.
+#[must_use]
+pub fn trace_pixels(tracer: &Tracer<'_>, pixels: &[(u32, u32)]) -> Vec<PixelTree> {
+    let mut recorder = TreeRecorder::new(tracer.scene);
+    for &(x, y) in pixels {
+        tracer.trace_pixel(x, y, &mut recorder);
+    }
+    recorder.trees
+}
