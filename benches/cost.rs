@@ -13,14 +13,15 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion};
-use whitted::geometry::{self, precision, KernelChoice, Polygon, Sphere};
+use whitted::geometry::{self, precision, Polygon, Sphere};
 use whitted::ground::math::Vec3;
 use whitted::ground::ray::Ray;
 use whitted::record::recorder::NoRecorder;
+use whitted::search::transmittance;
+use whitted::stages::choice::KernelChoice;
 use whitted::stages::reflection::reflect;
 use whitted::stages::refraction::refract;
 use whitted::stages::sampling::Sampling;
-use whitted::stages::shadow::transmittance;
 use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Tracer};
 

@@ -13,11 +13,14 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput};
-use whitted::geometry::{KernelChoice, Polygon, Shape, Sphere};
+use whitted::geometry::{Polygon, Shape, Sphere};
 use whitted::ground::math::Vec3;
 use whitted::ground::ray::Ray;
 use whitted::ground::rng::Rng;
 use whitted::record::recorder::NoRecorder;
+use whitted::stages::choice::KernelChoice;
+use whitted::stages::intersection::Intersect;
+use whitted::stages::kernels::Robust;
 use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Tracer};
 
@@ -66,8 +69,8 @@ fn bench_intersections(c: &mut Criterion) {
                     let mut hits = 0;
                     for ray in &rays {
                         hits += usize::from(
-                            shape
-                                .intersect(black_box(ray), f64::INFINITY, kernels)
+                            kernels
+                                .intersect(&shape, black_box(ray), f64::INFINITY)
                                 .is_some(),
                         );
                     }
@@ -91,8 +94,8 @@ fn bench_spawn(c: &mut Criterion) -> usize {
     let hits: Vec<_> = sphere_rays(&mut rng)
         .into_iter()
         .filter_map(|ray| {
-            sphere
-                .intersect(&ray, f64::INFINITY, KernelChoice::Robust)
+            KernelChoice::Robust
+                .intersect(&sphere, &ray, f64::INFINITY)
                 .map(|h| (ray, h))
         })
         .collect();
@@ -103,13 +106,13 @@ fn bench_spawn(c: &mut Criterion) -> usize {
             b.iter(|| {
                 let mut rehits = 0;
                 for (ray, hit) in &hits {
-                    let surface = sphere.surface_point(ray, hit);
+                    let surface = Robust.surface_point(&sphere, ray, hit);
                     let w =
                         whitted::stages::reflection::reflect(ray.direction, surface.outward_normal);
-                    let spawned = Ray::new(surface.spawn_origin(w, kernels), w);
+                    let spawned = Ray::new(kernels.spawn(&surface, w), w);
                     rehits += usize::from(
-                        sphere
-                            .intersect(black_box(&spawned), f64::INFINITY, kernels)
+                        kernels
+                            .intersect(&sphere, black_box(&spawned), f64::INFINITY)
                             .is_some(),
                     );
                 }

@@ -16,8 +16,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use same_picture::{assert_same, generated, polygon, root, sphere, ALL_KERNELS};
-use whitted::geometry::KernelChoice;
 use whitted::search::AccelChoice;
+use whitted::stages::choice::KernelChoice;
+use whitted::stages::intersection::Intersect;
 use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 
@@ -248,7 +249,7 @@ fn rays_through_shared_edges_get_the_lists_answer() {
                     let hits: Vec<f64> = scene
                         .objects
                         .iter()
-                        .filter_map(|o| o.shape.intersect_with(ray, f64::INFINITY, k))
+                        .filter_map(|o| k.intersect(&o.shape, ray, f64::INFINITY))
                         .map(|h| h.t)
                         .collect();
                     if let Some(e) = expected {
@@ -350,7 +351,7 @@ fn shadow_rays_through_rows_of_balls_get_the_lists_answer() {
                     .objects
                     .iter()
                     .filter(|o| scene.materials[o.material].kt == 0.0)
-                    .filter(|o| o.shape.intersect_with(&ray, t_max, k).is_some())
+                    .filter(|o| k.intersect(&o.shape, &ray, t_max).is_some())
                     .count();
                 if opaque_crossed > 1 {
                     blocked_twice += 1;

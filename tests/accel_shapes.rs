@@ -11,9 +11,10 @@ mod same_picture;
 use std::path::PathBuf;
 
 use same_picture::{assert_same, generated, polygon, root, sphere, ALL_KERNELS};
-use whitted::geometry::{KernelChoice, Shape};
+use whitted::geometry::Shape;
 use whitted::scene;
 use whitted::search::{AccelChoice, Accelerator};
+use whitted::stages::choice::KernelChoice;
 
 /// The SPD scenes are rendered this small: the list tests every object for every ray,
 /// 66 431 of them in balls5.

@@ -9,10 +9,10 @@ use std::time::Duration;
 
 use support::{root, scratch, whitted_within};
 
-use whitted::geometry::KernelChoice;
 use whitted::ground::math::Color;
 use whitted::record::recorder::NoRecorder;
 use whitted::record::stats::Stats;
+use whitted::stages::choice::KernelChoice;
 use whitted::stages::sampling::Sampling;
 use whitted::teach::cost::{self, Axis, CostOptions, Settings};
 use whitted::tracer::render::{render, RenderOptions};

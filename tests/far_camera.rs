@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use whitted::geometry::KernelChoice;
 use whitted::ground::math::Vec3;
 use whitted::record::recorder::Outcome;
+use whitted::stages::choice::KernelChoice;
 use whitted::teach::robustness::{self, Effort};
 use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Scene, Tracer};

@@ -9,8 +9,8 @@
 
 use std::path::Path;
 
-use whitted::geometry::KernelChoice;
 use whitted::ground::math::{Vec3, UNIT_ROUNDOFF};
+use whitted::stages::choice::KernelChoice;
 use whitted::teach::robustness::{self, hollow_glass_scene, refraction_chain, Effort, Tally};
 use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};

@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-use whitted::geometry::KernelChoice;
 use whitted::ground::math::is_finite3;
 use whitted::record::raytree::RayNode;
+use whitted::stages::choice::KernelChoice;
 use whitted::{Error, NoRecorder, Tracer};
 
 /// The scenes mutated: every shipped one, the hard cases' included.

@@ -150,8 +150,8 @@ fn a_smooth_triangle_shades_with_the_interpolated_normal() {
 
 #[test]
 fn every_kernel_choice_renders_the_new_shapes_without_nan() {
-    use whitted::geometry::KernelChoice;
     use whitted::record::stats::Stats;
+    use whitted::stages::choice::KernelChoice;
     use whitted::tracer::render::{render, RenderOptions};
     let scene = shapes_scene().with_size(32, 24);
     for kernels in [

@@ -7,9 +7,10 @@ use std::process::Command;
 
 use support::{root, scratch, whitted};
 
+use whitted::output::json::stream_trees;
 use whitted::output::json::to_json_lines;
 use whitted::stages::sampling::Sampling;
-use whitted::tracer::render::{stream_trees, trace_pixels};
+use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 
 #[test]

@@ -157,7 +157,7 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 "next: cd {} && cargo run -- check    (cargo run -- help lists every command)\n",
                 new.folder.display()
             ));
-            super::print_stdout(&text);
+            crate::output::print_stdout(&text);
         }
         CourseworkCommand::Answers(answers) => {
             let text = std::fs::read_to_string(&answers.file).map_err(|source| Error::Read {
@@ -168,10 +168,10 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             let filled = with_reference_answers(&text, &name, answers.file.parent())?;
             match &answers.output {
                 Some(path) => output::atomic::write_atomic(path, filled.as_bytes())?,
-                None => super::print_stdout(&filled),
+                None => crate::output::print_stdout(&filled),
             }
         }
-        CourseworkCommand::Cases(cases) => super::print_stdout(builtin(cases.assignment)),
+        CourseworkCommand::Cases(cases) => crate::output::print_stdout(builtin(cases.assignment)),
         CourseworkCommand::Grade(grade) => {
             if grade.results.is_some() && grade.submissions.len() != 1 {
                 return Err(Error::Usage("--results takes one submission".into()));
@@ -196,7 +196,7 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 ));
             }
             text.push_str(&format!("grades: {}\n", out.join("grades.csv").display()));
-            super::print_stdout(&text);
+            crate::output::print_stdout(&text);
             if let (Some(path), [one]) = (&grade.results, graded.as_slice()) {
                 let results =
                     std::fs::read(out.join(format!("{}.json", one.name))).map_err(|source| {

@@ -96,7 +96,7 @@ fn read_trees(path: &Path) -> Result<Vec<PixelTree>> {
 
 /// A PNG as linear colours, `byte / 255` per channel.
 fn read_png(path: &Path) -> Result<Image> {
-    let (width, height, rgb) = output::png::decode_png(path)
+    let (width, height, rgb) = crate::scene::image::decode_png(path)
         .map_err(|e| Error::Usage(format!("cannot read {} as a PNG: {e}", path.display())))?;
     Ok(Image {
         width,
@@ -153,9 +153,9 @@ pub fn run(args: &DiffArgs) -> Result<()> {
             .map(|d| format!("pixel ({}, {}): {}", d.pixel[0], d.pixel[1], to_text(d)))
             .collect(),
     };
-    super::print_stdout(&text);
+    crate::output::print_stdout(&text);
     if args.format == Format::Json {
-        super::print_stdout("\n");
+        crate::output::print_stdout("\n");
     }
     if diffs.iter().all(TreeDiff::is_same) {
         Ok(())
@@ -190,7 +190,7 @@ fn run_images(args: &DiffArgs) -> Result<()> {
         ),
     };
     output::png::write_png(&heat, &args.heat, false)?;
-    super::print_stdout(&text);
+    crate::output::print_stdout(&text);
     if found.is_same() {
         Ok(())
     } else {

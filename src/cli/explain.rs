@@ -2,7 +2,7 @@
 
 use clap::{Args, ValueEnum};
 
-use super::{check_pixel, parse_pixel, SceneArgs};
+use super::{parse_pixel, SceneArgs};
 use crate::ground::error::Result;
 use crate::teach::explain::{explain, explain_with_search, to_json, to_markdown, to_text, Stage};
 use crate::tracer::render::trace_pixels;
@@ -55,7 +55,7 @@ pub struct ExplainArgs {
 /// Bad scenes, a pixel outside the image, a `--ray` the pixel's tree does not have.
 pub fn run(args: &ExplainArgs) -> Result<()> {
     let scene = args.scene.load()?;
-    check_pixel(&scene, args.pixel)?;
+    scene.check_pixel(args.pixel)?;
     let tracer = args.scene.tracer(&scene);
     crate::tracer::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
     let trees = trace_pixels(&tracer, &[args.pixel]);
@@ -80,6 +80,6 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     if args.format == Format::Text && explanation.steps.is_empty() {
         text.push_str("\n(nothing to explain: no step of the stages and rays asked for)\n");
     }
-    super::print_stdout(&text);
+    crate::output::print_stdout(&text);
     Ok(())
 }

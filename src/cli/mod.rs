@@ -18,14 +18,14 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::geometry::KernelChoice;
 use crate::ground::error::{Error, Result};
-use crate::scene::effects::{Effect, Effects};
+use crate::scene::effects::{parse_effects, Effects};
 use crate::scene::{
     self, LoadOptions, Scene, MAX_DEPTH_LIMIT, MAX_PIXELS, MAX_PIXELS_LIMIT, MAX_SCENE_BYTES,
     MAX_TEXTURE_PIXELS,
 };
 use crate::search::AccelChoice;
+use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::{
     Antialiasing, Sampling, DEFAULT_ADAPTIVE_DEPTH, DEFAULT_ADAPTIVE_THRESHOLD, MAX_ADAPTIVE_DEPTH,
 };
@@ -286,32 +286,6 @@ pub(crate) fn parse_threads(text: &str) -> std::result::Result<usize, String> {
     }
 }
 
-pub(crate) fn parse_effects(text: &str) -> std::result::Result<Effects, String> {
-    if text.trim() == "none" {
-        return Ok(Effects::NONE);
-    }
-    text.split(',')
-        .map(|name| {
-            let name = name.trim();
-            Effect::ALL
-                .into_iter()
-                .find(|e| e.name() == name)
-                .ok_or_else(|| {
-                    let names = Effect::ALL.map(Effect::name);
-                    let expected = "expected shadows, reflection, refraction, textures or none";
-                    match crate::ground::error::closest(name, names.into_iter().chain(["none"])) {
-                        Some(best) => {
-                            format!(
-                                "unknown effect \"{name}\", did you mean \"{best}\"? ({expected})"
-                            )
-                        }
-                        None => format!("unknown effect \"{name}\"; {expected}"),
-                    }
-                })
-        })
-        .collect()
-}
-
 impl SceneArgs {
     /// Loads the scene, prints its warnings on stderr (`warning: ...`) and applies the
     /// command line's overrides.
@@ -449,18 +423,6 @@ pub(crate) fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
     false
 }
 
-pub(crate) fn check_pixel(scene: &Scene, (x, y): (u32, u32)) -> Result<()> {
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    if x >= w || y >= h {
-        return Err(Error::Usage(format!(
-            "pixel {x},{y} is outside the {w}×{h} image; x must be 0..={} and y 0..={}",
-            w.saturating_sub(1),
-            h.saturating_sub(1)
-        )));
-    }
-    Ok(())
-}
-
 /// The command line's definition, with the exit codes at the end of every `--help`.
 #[must_use]
 pub fn command() -> clap::Command {
@@ -519,14 +481,6 @@ pub(crate) fn wrote(path: &std::path::Path, what: &str) {
     if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
         print_stderr(&format!("wrote {} ({what})\n", path.display()));
     }
-}
-
-/// Prints `text` on standard output. A reader that went away (`whitted trace ... | head`)
-/// is not an error: what it did not read is simply not printed.
-pub(crate) fn print_stdout(text: &str) {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
 }
 
 /// Runs a parsed command line.

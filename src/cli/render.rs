@@ -6,13 +6,13 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 
-use super::{check_pixel, parse_pixel, parse_region, SceneArgs};
-use crate::geometry::KernelChoice;
+use super::{parse_pixel, parse_region, SceneArgs};
 use crate::ground::error::{Error, Result};
 use crate::output;
 use crate::record::stats::Stats;
 use crate::scene::effects::Effect;
 use crate::search::{AccelChoice, BuildInfo};
+use crate::stages::choice::KernelChoice;
 use crate::tracer::budget::OverBudget;
 use crate::tracer::render::{render, trace_pixels, RenderOptions};
 
@@ -150,11 +150,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         .unwrap_or_else(|| default_output(&args.scene.scene));
     // Check every request before the (possibly long) render, so that a mistake costs nothing.
     for &pixel in &args.trace {
-        check_pixel(&scene, pixel)?;
+        scene.check_pixel(pixel)?;
     }
     if let Some((x0, y0, x1, y1)) = args.trace_region {
-        check_pixel(&scene, (x0, y0))?;
-        check_pixel(&scene, (x1, y1))?;
+        scene.check_pixel((x0, y0))?;
+        scene.check_pixel((x1, y1))?;
         if args.tree_jsonl.is_none() {
             return Err(Error::Usage(
                 "--trace-region needs --tree-jsonl FILE to write the trees to".into(),
@@ -231,7 +231,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let region = match (args.trace_region, &args.tree_jsonl) {
         (Some(region), Some(path)) => {
             let mut file = output::atomic::AtomicFile::create(path)?;
-            crate::tracer::render::stream_trees(
+            crate::output::json::stream_trees(
                 &tracer,
                 region,
                 args.max_tree_nodes,
@@ -265,7 +265,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     if !trees.is_empty() && args.tree_json.is_none() && args.tree_svg.is_none() {
         for tree in &trees {
-            super::print_stdout(&output::text::tree_text(tree));
+            crate::output::print_stdout(&output::text::tree_text(tree));
         }
     }
     if let Some((file, path, count)) = region {
@@ -302,7 +302,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             },
         };
         if args.stats {
-            super::print_stdout(&stats_text(&report));
+            crate::output::print_stdout(&stats_text(&report));
         }
         if let Some(path) = &args.stats_json {
             output::atomic::write_atomic(path, output::json::to_pretty(&report)?.as_bytes())?;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::render::check_distinct;
-use super::{check_pixel, parse_pixel, SceneArgs};
+use super::{parse_pixel, SceneArgs};
 use crate::ground::error::Result;
 use crate::output;
 use crate::tracer::render::trace_pixels;
@@ -39,7 +39,7 @@ pub struct TraceArgs {
 /// Bad scenes, a pixel outside the image, outputs that cannot be written.
 pub fn run(args: &TraceArgs) -> Result<()> {
     let scene = args.scene.load()?;
-    check_pixel(&scene, args.pixel)?;
+    scene.check_pixel(args.pixel)?;
     let outputs: Vec<&PathBuf> = [args.json.as_ref(), args.svg.as_ref()]
         .into_iter()
         .flatten()
@@ -53,7 +53,7 @@ pub fn run(args: &TraceArgs) -> Result<()> {
     crate::tracer::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
     let trees = trace_pixels(&tracer, &[args.pixel]);
     let tree = &trees[0];
-    super::print_stdout(&output::text::tree_text(tree));
+    crate::output::print_stdout(&output::text::tree_text(tree));
     let (x, y) = args.pixel;
     if let Some(path) = &args.json {
         output::atomic::write_atomic(path, output::json::to_pretty(tree)?.as_bytes())?;

@@ -21,6 +21,7 @@ use crate::teach::diff::{find, Difference, Quantity, Tolerances};
 use super::call::Call;
 use super::compare::{compare, Tolerance, Verdict, Wrong};
 use super::guard::Guarded;
+use crate::stages::intersection::Intersect;
 
 /// What a difference comes from.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,8 +45,8 @@ pub fn surface_of(scene: &Scene, node: &RayNode) -> Option<SurfacePoint> {
         direction: node.direction?,
     };
     let shape = &scene.objects.get(hit.object_index)?.shape;
-    let shape_hit = shape.intersect_with(&ray, f64::INFINITY, &Robust)?;
-    Some(shape.surface_point_with(&ray, &shape_hit, &Robust))
+    let shape_hit = Robust.intersect(&shape, &ray, f64::INFINITY)?;
+    Some(Robust.surface_point(&shape, &ray, &shape_hit))
 }
 
 /// Calls `call` with both stages; the blame if they answer differently.
@@ -96,7 +97,7 @@ fn search<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &To
             None if !same_hit(&object.shape, &ray, t_max, student) => return Blame::Unexplained,
             None => {}
         }
-        if let Some(hit) = object.shape.intersect_with(&ray, t_max, &Robust) {
+        if let Some(hit) = Robust.intersect(&object.shape, &ray, t_max) {
             t_max = hit.t;
         }
     }
@@ -108,8 +109,8 @@ fn search<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &To
 /// `k · u · max(1, |t|)`.
 fn same_hit<K: Kernels>(shape: &Shape, ray: &Ray, t_max: f64, student: &K) -> bool {
     let guard = Guarded::new(student);
-    let yours = shape.intersect_with(ray, t_max, &guard).map(|h| h.t);
-    let reference = shape.intersect_with(ray, t_max, &Robust).map(|h| h.t);
+    let yours = guard.intersect(&shape, ray, t_max).map(|h| h.t);
+    let reference = Robust.intersect(&shape, ray, t_max).map(|h| h.t);
     match (yours, reference) {
         (None, None) => true,
         (Some(a), Some(b)) => {

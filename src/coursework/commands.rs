@@ -141,19 +141,6 @@ pub fn render<K: Kernels>(
     Ok(())
 }
 
-/// Checks that a pixel is in the image.
-fn check_pixel(scene: &Scene, (x, y): (u32, u32)) -> Result<()> {
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    if x >= w || y >= h {
-        return Err(Error::Usage(format!(
-            "pixel {x},{y} is outside the {w}×{h} image; x must be 0..={} and y 0..={}",
-            w.saturating_sub(1),
-            h.saturating_sub(1)
-        )));
-    }
-    Ok(())
-}
-
 fn tree_of<K: Kernels>(scene: &Scene, kernels: &K, (x, y): (u32, u32)) -> PixelTree {
     let mut recorder = TreeRecorder::new(scene);
     Tracer::new(scene).trace_pixel_with(kernels, &ObjectList, x, y, &mut recorder);
@@ -174,7 +161,7 @@ pub fn trace<K: Kernels>(
     diff: bool,
 ) -> Result<String> {
     let scene = choice.load(assignment)?;
-    check_pixel(&scene, pixel)?;
+    scene.check_pixel(pixel)?;
     let guard = Guarded::new(student);
     let tree = tree_of(&scene, &guard, pixel);
     if let Some(path) = json {
@@ -207,7 +194,7 @@ pub fn explain_pixel<K: Kernels>(
     stages: &[Stage],
 ) -> Result<String> {
     let scene = choice.load(assignment)?;
-    check_pixel(&scene, pixel)?;
+    scene.check_pixel(pixel)?;
     let guard = Guarded::new(student);
     let tree = tree_of(&scene, &guard, pixel);
     warn_violation(&guard);

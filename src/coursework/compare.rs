@@ -395,6 +395,7 @@ mod tests {
     fn a_shadow_ray_must_leave_the_surface_and_reach_its_light() {
         use crate::geometry::{Shape, ShapeHit};
         use crate::scene::light::PointLight;
+        use crate::stages::intersection::Intersect;
         let sphere = Shape::Sphere(Sphere {
             center: Vec3::ZERO,
             radius: 1.0,
@@ -403,10 +404,10 @@ mod tests {
             Vec3::new(0.3, 0.2, -5.0),
             Vec3::new(-0.06, -0.04, 1.0).normalize(),
         );
-        let hit = sphere
-            .intersect(&ray, f64::INFINITY, crate::geometry::KernelChoice::Robust)
+        let hit = crate::stages::choice::KernelChoice::Robust
+            .intersect(&sphere, &ray, f64::INFINITY)
             .unwrap();
-        let surface = sphere.surface_point(&ray, &ShapeHit::at(hit.t));
+        let surface = Robust.surface_point(&sphere, &ray, &ShapeHit::at(hit.t));
         let lights = vec![
             PointLight {
                 position: Vec3::new(-3.0, 4.0, -5.0),

@@ -17,14 +17,11 @@ pub mod precision;
 pub mod sphere;
 pub mod triangle;
 
-use serde::Serialize;
-
 use crate::geometry::aabb::Aabb;
 #[cfg(doc)]
 use crate::ground::math::offset_ray_origin;
-use crate::ground::math::{is_finite3, Vec2, Vec3};
+use crate::ground::math::{Vec2, Vec3};
 use crate::ground::ray::Ray;
-use crate::stages::kernels::Kernels;
 
 pub use cone::Cone;
 pub use cylinder::{AxialError, Cylinder};
@@ -33,24 +30,6 @@ pub use polygon::{
 };
 pub use sphere::{intersect_sphere, intersect_sphere_naive, Sphere, SphereQuadratic};
 pub use triangle::{Triangle, TriangleError};
-
-/// Which intersection and ray-spawning kernels the tracer uses.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "snake_case")]
-pub enum KernelChoice {
-    /// Numerically careful: Hearn–Baker sphere test with stable roots, watertight polygon
-    /// test, secondary rays spawned past the hit point's rounding-error bound.
-    #[default]
-    Robust,
-    /// The lecture's formulas as printed, with a fixed epsilon (t > 1e-4) to keep
-    /// secondary rays from re-hitting the surface they start on.
-    Naive,
-    /// The robust tests computed in single precision, f32 (src/geometry/precision.rs).
-    RobustF32,
-    /// The lecture's formulas computed in single precision, f32 (src/geometry/precision.rs).
-    NaiveF32,
-}
 
 /// The fixed epsilon of the naive kernels: hits closer than this are ignored.
 pub const NAIVE_T_MIN: f64 = 1e-4;
@@ -100,97 +79,7 @@ impl ShapeHit {
     }
 }
 
-impl SurfacePoint {
-    /// The start of a secondary ray leaving this point along `direction`, as the kernels
-    /// `kernels` place it ([`Kernels::spawn_origin`]).
-    ///
-    /// Robust kernels move it past the point's rounding-error bound, to the side of the
-    /// surface that `direction` leaves on ([`offset_ray_origin`]); naive kernels start on
-    /// the point itself and rely on [`NAIVE_T_MIN`].
-    #[must_use]
-    pub fn spawn_origin(&self, direction: Vec3, kernels: KernelChoice) -> Vec3 {
-        crate::with_kernels!(kernels, |k| self.spawn_origin_with(direction, k))
-    }
-
-    /// [`SurfacePoint::spawn_origin`] with kernels chosen at compile time.
-    #[inline]
-    #[must_use]
-    pub fn spawn_origin_with<K: Kernels>(&self, direction: Vec3, kernels: &K) -> Vec3 {
-        debug_assert!(is_finite3(direction), "spawned direction must be finite");
-        let origin = kernels.spawn_origin(self, direction);
-        debug_assert!(is_finite3(origin), "spawned origin must be finite");
-        origin
-    }
-}
-
 impl Shape {
-    /// The ray's closest hit with this shape in `(0, t_max)`, by the kernels `kernels`.
-    #[must_use]
-    pub fn intersect(&self, ray: &Ray, t_max: f64, kernels: KernelChoice) -> Option<ShapeHit> {
-        crate::with_kernels!(kernels, |k| self.intersect_with(ray, t_max, k))
-    }
-
-    /// [`Shape::intersect`] with kernels chosen at compile time.
-    #[inline]
-    #[must_use]
-    pub fn intersect_with<K: Kernels>(
-        &self,
-        ray: &Ray,
-        t_max: f64,
-        kernels: &K,
-    ) -> Option<ShapeHit> {
-        let hit = match self {
-            Self::Sphere(s) => kernels.intersect_sphere(ray, s, t_max).map(ShapeHit::at),
-            Self::Polygon(p) if p.convex => kernels.intersect_polygon(ray, p, t_max),
-            Self::Polygon(p) => kernels
-                .intersect_concave_polygon(ray, p, t_max)
-                .map(ShapeHit::at),
-            Self::Cylinder(c) => kernels.intersect_cylinder(ray, c, t_max).map(ShapeHit::at),
-            Self::Cone(c) => kernels.intersect_cone(ray, c, t_max).map(ShapeHit::at),
-            Self::Triangle(triangle) => kernels.intersect_triangle(ray, triangle, t_max),
-        };
-        debug_assert!(
-            hit.is_none_or(|h| h.t.is_finite() && h.t > 0.0),
-            "an intersection must be at a finite t > 0"
-        );
-        hit
-    }
-
-    /// Calls `crossing(t)` for every point where the ray crosses this shape's surface in
-    /// `(0, t_max)`: both roots of a sphere, cylinder or cone, the one hit of a polygon or
-    /// triangle. Shadow rays use it
-    /// to filter light through every transparent surface on their way.
-    pub fn crossings(
-        &self,
-        ray: &Ray,
-        t_max: f64,
-        kernels: KernelChoice,
-        crossing: impl FnMut(f64),
-    ) {
-        crate::with_kernels!(kernels, |k| self.crossings_with(ray, t_max, k, crossing))
-    }
-
-    /// [`Shape::crossings`] with kernels chosen at compile time.
-    #[inline]
-    pub fn crossings_with<K: Kernels>(
-        &self,
-        ray: &Ray,
-        t_max: f64,
-        kernels: &K,
-        mut crossing: impl FnMut(f64),
-    ) {
-        match self {
-            Self::Sphere(s) => kernels.sphere_crossings(ray, s, t_max, crossing),
-            Self::Cylinder(c) => kernels.cylinder_crossings(ray, c, t_max, crossing),
-            Self::Cone(c) => kernels.cone_crossings(ray, c, t_max, crossing),
-            Self::Polygon(_) | Self::Triangle(_) => {
-                if let Some(hit) = self.intersect_with(ray, t_max, kernels) {
-                    crossing(hit.t);
-                }
-            }
-        }
-    }
-
     /// The smallest axis-aligned box that holds the shape, widened where it is computed so
     /// that it holds the exact shape ([`bounds`]). Accelerators group objects by it.
     ///
@@ -209,109 +98,49 @@ impl Shape {
         }
     }
 
-    /// The full surface point for a hit that [`Shape::intersect`] returned.
+    /// The point of a hit that an intersection test returned, and a bound on its
+    /// rounding error (componentwise).
+    ///
+    /// ```text
+    /// p = e + t d                         (what the lecture computes, slide 16)
+    /// ```
+    /// Where the test says more than `t`, the point is rebuilt from it, so that its error
+    /// depends on the shape's size, not on how far the ray came: on a sphere, moved back
+    /// onto the surface ([`sphere::sphere_hit_point`]); on a polygon or triangle, from the
+    /// barycentric weights of the fan triangle it is in; on a cylinder or cone, from the
+    /// point of the ray nearest the axis.
     #[must_use]
-    pub fn surface_point(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
-        self.surface_point_with(ray, hit, &crate::stages::kernels::Robust)
-    }
-
-    /// [`Shape::surface_point`], with the sphere's normal from the kernels `kernels`.
-    #[inline]
-    #[must_use]
-    pub fn surface_point_with<K: Kernels>(
-        &self,
-        ray: &Ray,
-        hit: &ShapeHit,
-        kernels: &K,
-    ) -> SurfacePoint {
-        let surface = self.surface_point_unchecked(ray, hit, kernels);
-        debug_assert!(
-            is_finite3(surface.point) && is_finite3(surface.error),
-            "a hit point and its error bound must be finite"
-        );
-        debug_assert!(
-            (surface.outward_normal.length() - 1.0).abs() <= 1e-12,
-            "a normal must be finite and unit"
-        );
-        surface
-    }
-
-    fn surface_point_unchecked<K: Kernels>(
-        &self,
-        ray: &Ray,
-        hit: &ShapeHit,
-        kernels: &K,
-    ) -> SurfacePoint {
+    pub fn hit_point(&self, ray: &Ray, hit: &ShapeHit) -> (Vec3, Vec3) {
         match self {
-            Self::Sphere(s) => {
-                let (point, error) = sphere::sphere_hit_point(ray, s, hit.t);
-                SurfacePoint {
-                    point,
-                    error,
-                    outward_normal: kernels.sphere_normal(s, point),
-                }
-            }
-            Self::Polygon(p) => {
-                let (point, error) = match hit.fan {
-                    Some((fan, b)) => polygon::polygon_hit_point(p, fan, b),
-                    None if !p.convex => crossings::plane_hit_point(ray, p, hit.t),
-                    None => (ray.at(hit.t), Vec3::ZERO),
-                };
-                SurfacePoint {
-                    point,
-                    error,
-                    outward_normal: p.normal,
-                }
-            }
-            Self::Cylinder(c) => {
-                let (point, error) = cylinder::cylinder_hit_point(ray, c, hit.t);
-                SurfacePoint {
-                    point,
-                    error,
-                    outward_normal: cylinder::cylinder_normal(c, point),
-                }
-            }
-            Self::Cone(c) => {
-                let (point, error) = cone::cone_hit_point(ray, c, hit.t);
-                SurfacePoint {
-                    point,
-                    error,
-                    outward_normal: cone::cone_normal(c, point),
-                }
-            }
-            Self::Triangle(triangle) => {
-                let (point, error) = match hit.fan {
-                    Some((_, b)) => triangle_hit_point(triangle, b),
-                    None => (ray.at(hit.t), Vec3::ZERO),
-                };
-                SurfacePoint {
-                    point,
-                    error,
-                    outward_normal: triangle.normal,
-                }
-            }
+            Self::Sphere(s) => sphere::sphere_hit_point(ray, s, hit.t),
+            Self::Polygon(p) => match hit.fan {
+                Some((fan, b)) => polygon::polygon_hit_point(p, fan, b),
+                None if !p.convex => crossings::plane_hit_point(ray, p, hit.t),
+                None => (ray.at(hit.t), Vec3::ZERO),
+            },
+            Self::Cylinder(c) => cylinder::cylinder_hit_point(ray, c, hit.t),
+            Self::Cone(c) => cone::cone_hit_point(ray, c, hit.t),
+            Self::Triangle(triangle) => match hit.fan {
+                Some((_, b)) => triangle_hit_point(triangle, b),
+                None => (ray.at(hit.t), Vec3::ZERO),
+            },
         }
     }
 
-    /// The normal that shading uses at a hit, on the side of `surface.outward_normal`'s
-    /// front: the geometric normal, except on a triangle with vertex normals, where it is
-    /// Phong's interpolation of them ([`Kernels::smooth_normal`]).
-    #[inline]
+    /// The unit geometric normal at a point `p` of the shape, out of its front.
+    ///
+    /// ```text
+    /// sphere:  n = (p − c) / R            polygon, triangle:  the plane's n
+    /// cylinder, cone:  the part of p − base across the axis, tilted by the cone's slope
+    /// ```
     #[must_use]
-    pub fn shading_normal_with<K: Kernels>(
-        &self,
-        hit: &ShapeHit,
-        surface: &SurfacePoint,
-        kernels: &K,
-    ) -> Vec3 {
+    pub fn outward_normal(&self, p: Vec3) -> Vec3 {
         match self {
-            Self::Triangle(triangle) if triangle.normals.is_some() => {
-                let b = hit
-                    .fan
-                    .map_or_else(|| triangle.barycentric(surface.point), |(_, b)| b);
-                kernels.smooth_normal(triangle, b)
-            }
-            _ => surface.outward_normal,
+            Self::Sphere(s) => sphere::sphere_normal(s, p),
+            Self::Polygon(polygon) => polygon.normal,
+            Self::Cylinder(c) => cylinder::cylinder_normal(c, p),
+            Self::Cone(c) => cone::cone_normal(c, p),
+            Self::Triangle(triangle) => triangle.normal,
         }
     }
 
@@ -417,30 +246,6 @@ mod tests {
         assert_eq!(at(Vec3::NEG_Y).y, 1.0);
         assert_eq!(at(Vec3::X), Vec2::new(0.0, 0.5));
         assert!((at(Vec3::Z).x - 0.25).abs() < 1e-15);
-    }
-
-    #[test]
-    fn sphere_crossings_are_both_roots() {
-        let shape = Shape::Sphere(Sphere {
-            center: Vec3::new(0.0, 0.0, 5.0),
-            radius: 1.0,
-        });
-        let mut ts = Vec::new();
-        shape.crossings(
-            &Ray::new(Vec3::ZERO, Vec3::Z),
-            100.0,
-            KernelChoice::Robust,
-            |t| ts.push(t),
-        );
-        assert_eq!(ts, vec![4.0, 6.0]);
-        ts.clear();
-        shape.crossings(
-            &Ray::new(Vec3::ZERO, Vec3::Z),
-            5.0,
-            KernelChoice::Robust,
-            |t| ts.push(t),
-        );
-        assert_eq!(ts, vec![4.0]);
     }
 
     #[test]

@@ -137,7 +137,7 @@ mod written_out;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{intersect_polygon, intersect_sphere, KernelChoice};
+    use crate::geometry::{intersect_polygon, intersect_sphere};
 
     fn unit_at(z: f64) -> Sphere {
         Sphere {
@@ -257,28 +257,6 @@ mod tests {
         let ray = Ray::new(Vec3::new(0.0, 0.0, 2.0), Vec3::Z);
         let t = intersect_sphere_f32(&ray, &sphere, f64::INFINITY).unwrap();
         assert!((t - 2.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn the_shape_dispatch_uses_the_f32_kernels() {
-        use crate::geometry::Shape;
-        let shape = Shape::Sphere(unit_at(5.0));
-        let ray = Ray::new(Vec3::ZERO, Vec3::Z);
-        for kernels in [KernelChoice::RobustF32, KernelChoice::NaiveF32] {
-            let mut ts = Vec::new();
-            shape.crossings(&ray, 100.0, kernels, |t| ts.push(t));
-            assert_eq!(ts, vec![4.0, 6.0], "{kernels:?}");
-            assert_eq!(shape.intersect(&ray, 100.0, kernels).unwrap().t, 4.0);
-        }
-        // The f32 spawn offset is far larger than the f64 one at the same point.
-        let surface = crate::geometry::SurfacePoint {
-            point: Vec3::new(100.0, 0.0, 0.0),
-            error: Vec3::splat(1e-14),
-            outward_normal: Vec3::X,
-        };
-        let f64_origin = surface.spawn_origin(Vec3::X, KernelChoice::Robust);
-        let f32_origin = surface.spawn_origin(Vec3::X, KernelChoice::RobustF32);
-        assert!(f32_origin.x - 100.0 > 1e-5 && f64_origin.x - 100.0 < 1e-12);
     }
 
     #[test]

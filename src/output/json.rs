@@ -4,7 +4,11 @@ use serde::Serialize;
 use serde_json::Value;
 
 use crate::ground::error::{Error, Result};
-use crate::record::raytree::PixelTree;
+use rayon::prelude::*;
+
+use crate::record::raytree::{PixelTree, TreeRecorder};
+use crate::tracer::render::in_pool;
+use crate::tracer::Tracer;
 
 /// A value as pretty JSON text.
 ///
@@ -76,6 +80,67 @@ pub fn round_significant(x: f64, digits: i32) -> f64 {
     } else {
         value
     }
+}
+
+/// The most tree nodes one chunk of [`stream_trees`] may hold at once, in the worst case
+/// the scene allows: with about 700 bytes of JSON per node, some 70 MB.
+pub const STREAM_CHUNK_NODES: u64 = 100_000;
+
+/// The largest chunk of pixels [`stream_trees`] traces at once.
+const STREAM_CHUNK_PIXELS: u64 = 1024;
+
+/// Writes the ray tree of every pixel of the rectangle `(x0, y0)`–`(x1, y1)` (inclusive)
+/// to `out` as JSON Lines, one pixel per line, in image order (row by row, left to right),
+/// each traced exactly as [`crate::tracer::render::render`] traces it.
+///
+/// The pixels are traced in parallel in chunks; each tree is turned into its line as soon
+/// as it is traced and the chunk's lines are written in order, so memory holds one chunk,
+/// not the region, and the file is the same for any thread count. A chunk holds at most
+/// [`STREAM_CHUNK_NODES`] nodes in the scene's worst case (and never fewer than one pixel,
+/// whose tree `max_tree_nodes` bounds): each tree over `max_tree_nodes` nodes is an error,
+/// found before it is recorded.
+///
+/// # Errors
+/// [`Error::Usage`] for a tree over `max_tree_nodes` nodes or a thread pool that cannot be
+/// built; [`Error::Write`] if `out` fails.
+pub fn stream_trees(
+    tracer: &Tracer<'_>,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    max_tree_nodes: u64,
+    threads: Option<usize>,
+    out: &mut (dyn std::io::Write + Send),
+) -> Result<()> {
+    let width = u64::from(x1 - x0) + 1;
+    let count = width * (u64::from(y1 - y0) + 1);
+    let bound = crate::tracer::budget::worst_case_per_pixel(tracer.scene, tracer.sampling).nodes;
+    let check = bound > max_tree_nodes as f64;
+    let per_pixel = bound.clamp(1.0, max_tree_nodes as f64);
+    let chunk = ((STREAM_CHUNK_NODES as f64 / per_pixel) as u64).clamp(1, STREAM_CHUNK_PIXELS);
+    let pixel = |i: u64| (x0 + (i % width) as u32, y0 + (i / width) as u32);
+    let line = |i: u64| -> Result<String> {
+        let (x, y) = pixel(i);
+        if check {
+            crate::tracer::budget::check_tree_sizes(tracer, [(x, y)], max_tree_nodes)?;
+        }
+        let mut recorder = TreeRecorder::new(tracer.scene);
+        tracer.trace_pixel(x, y, &mut recorder);
+        to_json_lines(&recorder.trees)
+    };
+    in_pool(threads, || -> Result<()> {
+        let mut start = 0;
+        while start < count {
+            let end = (start + chunk).min(count);
+            let lines: Vec<Result<String>> = (start..end).into_par_iter().map(line).collect();
+            for text in lines {
+                out.write_all(text?.as_bytes()).map_err(|e| Error::Write {
+                    path: "<tree-jsonl>".into(),
+                    message: e.to_string(),
+                })?;
+            }
+            start = end;
+        }
+        Ok(())
+    })?
 }
 
 #[cfg(test)]

@@ -7,3 +7,11 @@ pub mod mark;
 pub mod png;
 pub mod svg;
 pub mod text;
+
+/// Prints `text` on standard output. A reader that went away (`whitted trace ... | head`)
+/// is not an error: what it did not read is simply not printed.
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}

@@ -190,6 +190,37 @@ impl EffectPlan {
     }
 }
 
+/// The effects a command line names: a comma-separated list of [`Effect::name`]s, or
+/// `none`.
+///
+/// # Errors
+/// An unknown name, with the closest known one when there is one.
+pub fn parse_effects(text: &str) -> std::result::Result<Effects, String> {
+    if text.trim() == "none" {
+        return Ok(Effects::NONE);
+    }
+    text.split(',')
+        .map(|name| {
+            let name = name.trim();
+            Effect::ALL
+                .into_iter()
+                .find(|e| e.name() == name)
+                .ok_or_else(|| {
+                    let names = Effect::ALL.map(Effect::name);
+                    let expected = "expected shadows, reflection, refraction, textures or none";
+                    match crate::ground::error::closest(name, names.into_iter().chain(["none"])) {
+                        Some(best) => {
+                            format!(
+                                "unknown effect \"{name}\", did you mean \"{best}\"? ({expected})"
+                            )
+                        }
+                        None => format!("unknown effect \"{name}\"; {expected}"),
+                    }
+                })
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

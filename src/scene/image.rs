@@ -1,7 +1,8 @@
 //! Reading an image texture (slide 21's "picture"), within limits: only a regular file is
 //! opened (a pipe or a device as a texture would block or never end), its decoded size is
 //! read from its header and checked against the texels the scene has left before any
-//! texel is decoded, and the decoder itself is held to that size.
+//! texel is decoded, and the decoder itself is held to that size. The PNG decoding itself
+//! ([`decode_png`]) serves every command that reads a picture.
 
 use std::path::Path;
 
@@ -44,7 +45,7 @@ pub(super) fn load_image_texture(
         return Err(cannot(format!("{what}; a texture is a PNG file")));
     }
     let mut total = *used;
-    let (width, height, rgb) = crate::output::png::decode_png_within(full, |width, height| {
+    let (width, height, rgb) = decode_png_within(full, |width, height| {
         let texels = u64::from(width) * u64::from(height);
         total = used.saturating_add(texels);
         if total > limit {
@@ -73,4 +74,58 @@ pub(super) fn load_image_texture(
         texels,
         size,
     })
+}
+
+/// Reads a PNG file as 8-bit RGB: its width, height and bytes, row by row. Palettes,
+/// grey levels and 16-bit channels are converted; an alpha channel is dropped.
+///
+/// # Errors
+/// What the file or the decoder reported, as text.
+pub fn decode_png(path: &Path) -> std::result::Result<(u32, u32, Vec<u8>), String> {
+    decode_png_within(path, |_, _| Ok(()))
+}
+
+/// [`decode_png`], with the picture's width and height, read from its header, first handed
+/// to `accept`: when it refuses them, nothing is decoded and its reason is the error.
+/// Otherwise the decoder may allocate no more than the picture needs (up to 16 bits in 4
+/// channels, and its 8-bit RGB copy: 11 bytes a pixel, at least 1 MiB).
+///
+/// # Errors
+/// What the file or the decoder reported, as text, or `accept`'s refusal.
+pub fn decode_png_within(
+    path: &Path,
+    accept: impl FnOnce(u32, u32) -> std::result::Result<(), String>,
+) -> std::result::Result<(u32, u32, Vec<u8>), String> {
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    let (width, height) = {
+        let info = decoder.read_header_info().map_err(|e| e.to_string())?;
+        (info.width, info.height)
+    };
+    accept(width, height)?;
+    let pixels = u64::from(width) * u64::from(height);
+    let bytes = usize::try_from(pixels.saturating_mul(11).max(1 << 20)).unwrap_or(usize::MAX);
+    decoder.set_limits(png::Limits { bytes });
+    decoder.set_transformations(png::Transformations::normalize_to_color8());
+    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or("the picture is too large to decode")?;
+    let mut buffer = vec![0; size];
+    let frame = reader.next_frame(&mut buffer).map_err(|e| e.to_string())?;
+    let bytes = &buffer[..frame.buffer_size()];
+    let rgb = match frame.color_type {
+        png::ColorType::Rgb => bytes.to_vec(),
+        png::ColorType::Rgba => bytes
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect(),
+        png::ColorType::Grayscale => bytes.iter().flat_map(|&g| [g, g, g]).collect(),
+        png::ColorType::GrayscaleAlpha => bytes
+            .chunks_exact(2)
+            .flat_map(|p| [p[0], p[0], p[0]])
+            .collect(),
+        png::ColorType::Indexed => return Err("a palette that did not expand".into()),
+    };
+    Ok((frame.width, frame.height, rgb))
 }

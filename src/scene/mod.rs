@@ -17,7 +17,7 @@ pub mod camera;
 mod check;
 pub mod effects;
 mod file;
-mod image;
+pub mod image;
 pub mod light;
 pub mod material;
 mod mesh;
@@ -31,7 +31,7 @@ mod write;
 use std::path::PathBuf;
 
 use crate::geometry::Shape;
-use crate::ground::error::Problem;
+use crate::ground::error::{Error, Problem, Result};
 use crate::ground::math::Color;
 use crate::scene::camera::Camera;
 use crate::scene::effects::{Effect, EffectPlan, Effects};
@@ -97,6 +97,22 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Checks that pixel `(x, y)` is in the image.
+    ///
+    /// # Errors
+    /// [`Error::Usage`] naming the pixel and the image's size.
+    pub fn check_pixel(&self, (x, y): (u32, u32)) -> Result<()> {
+        let (w, h) = (self.camera.width, self.camera.height);
+        if x >= w || y >= h {
+            return Err(Error::Usage(format!(
+                "pixel {x},{y} is outside the {w}×{h} image; x must be 0..={} and y 0..={}",
+                w.saturating_sub(1),
+                h.saturating_sub(1)
+            )));
+        }
+        Ok(())
+    }
+
     /// The material of object `index`.
     #[must_use]
     pub fn material_of(&self, index: usize) -> &Material {

@@ -23,6 +23,7 @@ use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
 use crate::search::Accel;
+use crate::stages::intersection::Intersect;
 use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
 
@@ -79,10 +80,7 @@ impl Closest {
     #[inline(always)]
     pub fn test<K: Kernels>(&mut self, scene: &Scene, kernels: &K, ray: &Ray, index: u32) {
         let limit = self.limit();
-        if let Some(hit) = scene.objects[index as usize]
-            .shape
-            .intersect_with(ray, limit, kernels)
-        {
+        if let Some(hit) = kernels.intersect(&scene.objects[index as usize].shape, ray, limit) {
             self.offer(index, hit);
         }
     }
@@ -155,10 +153,7 @@ impl Closest {
         let (mut index, mut hit) = near[0];
         for &(other, _) in &near[1..] {
             cost.tests(1);
-            if let Some(h) = scene.objects[other as usize]
-                .shape
-                .intersect_with(ray, hit.t, kernels)
-            {
+            if let Some(h) = kernels.intersect(&scene.objects[other as usize].shape, ray, hit.t) {
                 (index, hit) = (other, h);
             }
         }
@@ -218,9 +213,7 @@ impl Shadow {
         let object = &scene.objects[index as usize];
         self.tests += 1;
         let mut crossings = 0;
-        object
-            .shape
-            .crossings_with(ray, t_max, kernels, |_| crossings += 1);
+        kernels.crossings(&object.shape, ray, t_max, |_| crossings += 1);
         if crossings > 0 {
             let kt = scene.materials[object.material].kt;
             if kt == 0.0 {
@@ -312,9 +305,8 @@ mod tests {
         let mut cost = crate::search::Traversal::default();
         let answer = c.finish(&scene, &Robust, &ray, &mut cost);
         assert_eq!(cost.tests, 1, "the second of the pair is tested again");
-        let expected = scene.objects[1]
-            .shape
-            .intersect_with(&ray, 12.0, &Robust)
+        let expected = Robust
+            .intersect(&scene.objects[1].shape, &ray, 12.0)
             .map_or((0, ShapeHit::at(12.0)), |h| (1, h));
         assert_eq!(answer, Some(expected));
     }

@@ -4,6 +4,7 @@ use super::{Accel, Blocker, Tally};
 use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
+use crate::stages::intersection::Intersect;
 use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
 
@@ -31,7 +32,7 @@ impl Accel for ObjectList {
         let mut closest = None;
         let mut t_max = f64::INFINITY;
         for (index, object) in scene.objects.iter().enumerate() {
-            if let Some(hit) = object.shape.intersect_with(ray, t_max, kernels) {
+            if let Some(hit) = kernels.intersect(&object.shape, ray, t_max) {
                 t_max = hit.t;
                 closest = Some((index, hit));
             }
@@ -65,9 +66,7 @@ impl Accel for ObjectList {
             result.tests += 1;
             let kt = scene.materials[object.material].kt;
             let mut crossings = 0;
-            object
-                .shape
-                .crossings_with(ray, t_max, kernels, |_| crossings += 1);
+            kernels.crossings(&object.shape, ray, t_max, |_| crossings += 1);
             if crossings > 0 {
                 if kt == 0.0 {
                     result.transmittance = 0.0;

@@ -31,6 +31,7 @@ use serde::Serialize;
 use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
+use crate::stages::choice::KernelChoice;
 use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
 
@@ -102,7 +103,7 @@ pub trait Accel: Sync {
         cost: &mut C,
     ) -> Option<(usize, ShapeHit)>;
 
-    /// What a shadow ray lets through up to `t_max` (see [`crate::stages::shadow::transmittance`]):
+    /// What a shadow ray lets through up to `t_max` (see [`transmittance`]):
     /// `Π Kt` over the transparent surfaces it crosses, 0 at an opaque one; `blocker` says
     /// which opaque object to name when several are in the way.
     fn transmittance<K: Kernels, C: Tally>(
@@ -282,6 +283,28 @@ pub fn slack(scene: &Scene) -> f64 {
 
 /// The slack as a fraction of the scene's size (see [`slack`]).
 pub const SLACK_FRACTION: f64 = 1.0 / (1u64 << 20) as f64;
+
+/// The light that passes along `ray` up to `t_max` (see the module documentation), each
+/// object tested in turn ([`ObjectList`]).
+///
+/// ```text
+/// S = Π Kt over the surfaces crossed in (0, t_max);  S = 0 at the first opaque one
+/// ```
+/// (addition: this project's filter; slide 24 only says that partially transparent objects
+/// take "more computations").
+/// Stops at the first opaque surface: a shadow ray only needs to know whether something is
+/// hit, not which hit is closest (slide 24).
+#[must_use]
+pub fn transmittance(scene: &Scene, ray: &Ray, t_max: f64, kernels: KernelChoice) -> Transmission {
+    crate::with_kernels!(kernels, |k| ObjectList.transmittance(
+        scene,
+        k,
+        ray,
+        t_max,
+        Blocker::Lowest,
+        &mut Traversal::default()
+    ))
+}
 
 #[cfg(test)]
 pub(crate) mod testing {

@@ -349,7 +349,9 @@ fn prepared(ctx: &Context, q: &Query, prefix: &str) -> Result<(Scene, Settings, 
 fn pixel(q: &Query, scene: &Scene) -> Result<(u32, u32), ApiError> {
     let x = q.required("x", 0..=u64::from(u32::MAX))? as u32;
     let y = q.required("y", 0..=u64::from(u32::MAX))? as u32;
-    crate::cli::check_pixel(scene, (x, y)).map_err(|e| ApiError::bad(e.to_string()))?;
+    scene
+        .check_pixel((x, y))
+        .map_err(|e| ApiError::bad(e.to_string()))?;
     Ok((x, y))
 }
 

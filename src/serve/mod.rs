@@ -289,7 +289,7 @@ pub fn run(options: &Options, open: bool) -> Result<()> {
             running.addr
         );
     }
-    crate::cli::print_stdout(&format!(
+    crate::output::print_stdout(&format!(
         "whitted serve: {} at {} (ready in {:.0} ms; Ctrl-C stops)\n",
         options.scene.display(),
         running.url,

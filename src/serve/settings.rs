@@ -7,9 +7,9 @@ use clap::ValueEnum;
 use serde::Serialize;
 
 use super::query::{ApiError, Query};
-use crate::geometry::KernelChoice;
 use crate::scene::effects::{Effect, Effects};
 use crate::scene::{Scene, MAX_DEPTH_LIMIT};
+use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::{
     Antialiasing, Sampling, DEFAULT_ADAPTIVE_DEPTH, DEFAULT_ADAPTIVE_THRESHOLD, MAX_ADAPTIVE_DEPTH,
 };
@@ -146,7 +146,7 @@ impl Settings {
         }
         if let Some(text) = query.get(&key("effects")) {
             settings.effects = Some(
-                crate::cli::parse_effects(text)
+                crate::scene::effects::parse_effects(text)
                     .map_err(|e| ApiError::bad(format!("{}: {e}", key("effects"))))?,
             );
         }

@@ -23,15 +23,16 @@ use crate::geometry::cylinder::{self, intersect_cylinder, intersect_cylinder_nai
 use crate::geometry::polygon::{intersect_polygon, intersect_polygon_naive, Polygon};
 use crate::geometry::sphere::{self, intersect_sphere, intersect_sphere_naive, Sphere};
 use crate::geometry::triangle::{self, intersect_triangle_naive, Triangle};
-use crate::geometry::{precision, KernelChoice, ShapeHit, SurfacePoint, NAIVE_T_MIN};
+use crate::geometry::{precision, ShapeHit, SurfacePoint, NAIVE_T_MIN};
 use crate::ground::math::{offset_ray_origin, Color, Vec3};
 use crate::ground::ray::Ray;
 use crate::scene::camera::Camera;
+use crate::scene::light::to_light;
 use crate::scene::light::PointLight;
 use crate::stages::reflection::reflect;
 use crate::stages::refraction::{refract_with, Snell};
 use crate::stages::shading::{ambient, diffuse, phong_highlight};
-use crate::stages::shadow::{faces_light, shadow_ray_with};
+use crate::stages::shadow::{faces_light, shadow_ray_from};
 
 /// What the local intensity of one light at a hit point depends on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -302,7 +303,8 @@ pub trait Kernels: Sync {
     /// t_max  = |light − origin| · (1 − 10⁻⁹)
     /// ```
     /// `None` when the point is at the light: there is nothing in between, and the light
-    /// reaches the point whole. Reference: [`shadow_ray_with`].
+    /// reaches the point whole. Reference: [`Kernels::spawn_origin`] towards the light, then
+    /// [`shadow_ray_from`].
     #[inline]
     fn shadow_ray(
         &self,
@@ -313,7 +315,9 @@ pub trait Kernels: Sync {
     where
         Self: Sized,
     {
-        shadow_ray_with(surface, &lights[j], self)
+        let light = &lights[j];
+        let (towards, _) = to_light(surface.point, light)?;
+        shadow_ray_from(self.spawn_origin(surface, towards), light)
     }
 
     /// Stage 5: the mirror direction of the incoming direction `d` about the unit normal `n`.
@@ -570,44 +574,9 @@ impl Kernels for NaiveF32 {
     }
 }
 
-/// Runs `$body` with `$k` bound to the kernels that `$choice` names, each a different type:
-/// the one place where the `--kernels` choice turns into code chosen at compile time.
-#[macro_export]
-macro_rules! with_kernels {
-    ($choice:expr, |$k:ident| $body:expr) => {
-        match $choice {
-            $crate::geometry::KernelChoice::Robust => {
-                let $k = &$crate::stages::kernels::Robust;
-                $body
-            }
-            $crate::geometry::KernelChoice::Naive => {
-                let $k = &$crate::stages::kernels::Naive;
-                $body
-            }
-            $crate::geometry::KernelChoice::RobustF32 => {
-                let $k = &$crate::stages::kernels::RobustF32;
-                $body
-            }
-            $crate::geometry::KernelChoice::NaiveF32 => {
-                let $k = &$crate::stages::kernels::NaiveF32;
-                $body
-            }
-        }
-    };
-}
-
-impl KernelChoice {
-    /// True for the kernels that compute the intersection tests in single precision.
-    #[must_use]
-    pub fn is_f32(self) -> bool {
-        matches!(self, Self::RobustF32 | Self::NaiveF32)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Shape;
 
     /// A kernel that overrides one method keeps the reference for every other.
     struct FlippedReflection;
@@ -635,25 +604,6 @@ mod tests {
             FlippedReflection.refract(d, n, 1.0, 1.5),
             Robust.refract(d, n, 1.0, 1.5)
         );
-    }
-
-    #[test]
-    fn the_choice_and_the_types_agree() {
-        // The same ray through the same polygon edge-on: each choice runs its own test.
-        let shape = Shape::Sphere(Sphere {
-            center: Vec3::new(0.0, 0.0, 5.0),
-            radius: 1.0,
-        });
-        let ray = Ray::new(Vec3::ZERO, Vec3::Z);
-        for choice in [
-            KernelChoice::Robust,
-            KernelChoice::Naive,
-            KernelChoice::RobustF32,
-            KernelChoice::NaiveF32,
-        ] {
-            let t = with_kernels!(choice, |k| shape.intersect_with(&ray, f64::INFINITY, k));
-            assert_eq!(t.map(|h| h.t), Some(4.0), "{choice:?}");
-        }
     }
 
     #[test]

@@ -8,6 +8,8 @@
 //! reference ([`kernels::Robust`]), the lecture's formulas as printed
 //! ([`kernels::Naive`]) and their single-precision versions.
 
+pub mod choice;
+pub mod intersection;
 pub mod kernels;
 pub mod reflection;
 pub mod refraction;

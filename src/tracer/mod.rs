@@ -63,7 +63,7 @@ pub mod render;
 use std::sync::{Arc, OnceLock};
 
 use crate::geometry::ShapeHit;
-use crate::geometry::{KernelChoice, SurfacePoint};
+use crate::geometry::SurfacePoint;
 use crate::ground::math::{is_finite3, Color, Vec3};
 use crate::ground::ray::{Ray, RayKind};
 use crate::record::recorder::{HitRecord, Outcome, RayStart, Recorder};
@@ -71,6 +71,8 @@ use crate::scene::effects::Effect;
 use crate::scene::light::to_light;
 use crate::scene::Scene;
 use crate::search::{Accel, AccelChoice, Accelerator, Blocker, BuildInfo, NoTally, Traversal};
+use crate::stages::choice::KernelChoice;
+use crate::stages::intersection::Intersect;
 use crate::stages::kernels::{Kernels, LightAtPoint};
 use crate::stages::refraction::{MediumStack, Snell};
 use crate::stages::sampling::Sampling;
@@ -336,14 +338,14 @@ impl<K: Kernels, A: Accel> Pass<'_, K, A> {
         let shape = &scene.objects[object].shape;
         let material_index = scene.objects[object].material;
         let material = &scene.materials[material_index];
-        let surface = shape.surface_point_with(ray, &shape_hit, kernels);
+        let surface = kernels.surface_point(&shape, ray, &shape_hit);
         debug_assert!(is_finite3(surface.point) && is_finite3(surface.outward_normal));
 
         // The normal faces the incoming ray; a ray from behind the surface is inside. The
         // geometric normal decides; a smooth triangle shades with its interpolated normal,
         // unless that one turns away from the ray.
         let inside = ray.direction.dot(surface.outward_normal) > 0.0;
-        let shading = shape.shading_normal_with(&shape_hit, &surface, kernels);
+        let shading = kernels.shading_normal(&shape, &shape_hit, &surface);
         let n = match if inside { -shading } else { shading } {
             n if n.dot(ray.direction) < 0.0 => n,
             _ if inside => -surface.outward_normal,
@@ -553,7 +555,7 @@ impl<K: Kernels, A: Accel> Pass<'_, K, A> {
         if n != geometric && direction.dot(geometric) <= 0.0 {
             direction = self.kernels.reflect(ray.direction, geometric);
         }
-        child.origin = surface.spawn_origin_with(direction, self.kernels);
+        child.origin = self.kernels.spawn(&surface, direction);
         child.direction = Some(direction);
         Branch::Trace(Ray::new(child.origin, direction), child, media)
     }
@@ -609,7 +611,7 @@ impl<K: Kernels, A: Accel> Pass<'_, K, A> {
         let Some(direction) = self.kernels.refract(ray.direction, n, eta_i, eta_t) else {
             return Branch::Skip(child, Outcome::TotalInternalReflection);
         };
-        child.origin = surface.spawn_origin_with(direction, self.kernels);
+        child.origin = self.kernels.spawn(&surface, direction);
         child.direction = Some(direction);
         Branch::Trace(Ray::new(child.origin, direction), child, beyond)
     }

@@ -6,11 +6,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use whitted::geometry::KernelChoice;
 use whitted::output::png;
 use whitted::record::recorder::NoRecorder;
 use whitted::record::stats::Stats;
 use whitted::search::AccelChoice;
+use whitted::stages::choice::KernelChoice;
 use whitted::tracer::render::{render, trace_pixels, RenderOptions};
 use whitted::{scene, Scene, Tracer};
 

@@ -5,11 +5,11 @@
 //! shadow ray beyond its blocker, or a mark where a branch stopped. Nothing here knows
 //! about pixels; the views in `slice` scale it onto the page.
 
-use crate::geometry::KernelChoice;
 use crate::ground::math::Vec3;
 use crate::ground::ray::{Ray, RayKind};
 use crate::record::recorder::Outcome;
 use crate::scene::Scene;
+use crate::stages::choice::KernelChoice;
 
 use super::tree::Placed;
 
@@ -139,9 +139,8 @@ pub(super) fn ray_drawing(p: &Placed<'_>, scene: &Scene, plane: &Plane, far: f64
             let light_at = light.map(|l| l.position);
             let stop = blocker.and_then(|object| {
                 let t_max = light_at.map_or(f64::INFINITY, |l| (l - node.origin).length());
-                object
-                    .shape
-                    .intersect(&Ray::new(node.origin, d), t_max, KernelChoice::Robust)
+                KernelChoice::Robust
+                    .intersect(&object.shape, &Ray::new(node.origin, d), t_max)
                     .map(|hit| node.origin + hit.t * d)
             });
             match (stop, light_at) {

@@ -6,8 +6,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::geometry::KernelChoice;
 use crate::record::stats::{RayCounts, ShadowCounts, Terminations};
+use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::Sampling;
 
 use super::metrics::ImageError;

@@ -9,13 +9,13 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::geometry::KernelChoice;
 use crate::ground::error::Result;
 use crate::output;
 use crate::record::recorder::NoRecorder;
 use crate::record::stats::Stats;
 use crate::scene::{Scene, MAX_DEPTH_LIMIT};
 use crate::search::AccelChoice;
+use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::Sampling;
 use crate::tracer::render::{render, RenderOptions};
 use crate::tracer::Tracer;

@@ -25,7 +25,7 @@ impl Walker<'_> {
             direction: d,
         };
         for object in &self.scene.objects {
-            let traced = object.shape.intersect(&ray, f64::INFINITY, self.kernels);
+            let traced = self.kernels.intersect(&object.shape, &ray, f64::INFINITY);
             let name = &object.name;
             match &object.shape {
                 Shape::Sphere(s) => self.sphere_test(at, name, &ray, s, traced.map(|h| h.t)),

@@ -5,13 +5,13 @@
 //! Lesson `08-recursion-and-the-ray-tree.md` goes with it; each stage's steps are made in
 //! the module named after the stage.
 
-use crate::geometry::KernelChoice;
 use crate::ground::ray::RayKind;
 use crate::record::raytree::RayNode;
 use crate::record::recorder::Outcome;
 use crate::scene::effects::Effect;
 use crate::scene::Scene;
 use crate::search::{AccelChoice, Accelerator};
+use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::Sampling;
 
 use super::format::{num, signed_term};

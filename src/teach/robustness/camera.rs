@@ -6,10 +6,10 @@ use super::catalogue::Effort;
 use super::oracle::Dd;
 use super::report::Tally;
 use super::U;
-use crate::geometry::KernelChoice;
 use crate::ground::math::Vec3;
 use crate::ground::rng::Rng;
 use crate::scene::camera::Camera;
+use crate::stages::choice::KernelChoice;
 use crate::stages::kernels::Kernels;
 
 /// The exact `forward + u·right + v·up` of the camera's own (rounded) basis and of the

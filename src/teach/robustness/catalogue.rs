@@ -14,7 +14,7 @@ use super::refraction::{check_f1, check_f2, check_f3, check_f4, check_f5};
 use super::report::Tally;
 use super::spawning::{check_r1, check_r2, check_r3, check_r4, check_r5, check_r6, check_r7};
 use super::spheres::{check_s1, check_s2, check_s3, check_s4, check_s5, check_s6, check_s7};
-use crate::geometry::KernelChoice;
+use crate::stages::choice::KernelChoice;
 
 /// How many trials each case runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -5,9 +5,10 @@
 use super::catalogue::Effort;
 use super::report::Tally;
 use super::setup::ray_through;
-use crate::geometry::{KernelChoice, Polygon, Shape};
+use crate::geometry::{Polygon, Shape};
 use crate::ground::math::Vec3;
 use crate::ground::rng::Rng;
+use crate::stages::choice::KernelChoice;
 
 /// T7: an L-shaped concave polygon and the square in its notch, together the square
 /// [0, 2]², scaled by 10⁻³ … 10³, turned and moved up to 10⁴ (each shared vertex computed
@@ -54,7 +55,7 @@ pub(super) fn check_t7(kernels: KernelChoice, effort: Effort) -> Tally {
             let ray = ray_through(origin, target);
             let hits = [&l, &notch]
                 .iter()
-                .filter(|shape| shape.intersect(&ray, f64::INFINITY, kernels).is_some())
+                .filter(|shape| kernels.intersect(&shape, &ray, f64::INFINITY).is_some())
                 .count();
             tally.record(hits >= 1);
         }

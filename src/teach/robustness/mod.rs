@@ -42,8 +42,8 @@ pub use refraction::{critical_angle, hollow_glass_scene, refraction_chain};
 pub use report::{table, Row, Tally};
 pub use spheres::sphere_t_tolerance;
 
-use crate::geometry::KernelChoice;
 use crate::ground::math::UNIT_ROUNDOFF;
+use crate::stages::choice::KernelChoice;
 
 const U: f64 = UNIT_ROUNDOFF;
 

@@ -8,10 +8,13 @@ use super::catalogue::Effort;
 use super::report::Tally;
 use super::setup::{floor, ray_through, tilted_quad};
 use super::U;
-use crate::geometry::{KernelChoice, Polygon, Shape};
+use crate::geometry::{Polygon, Shape};
 use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
+use crate::stages::choice::KernelChoice;
+use crate::stages::intersection::Intersect;
+use crate::stages::kernels::Robust;
 
 /// A grid of `n × n` convex quads, edge `h`, on a tilted plane through `origin`, with the
 /// inner vertices jittered within the plane. `quads[j][i]` is the quad at column `i`, row
@@ -103,8 +106,8 @@ pub(super) fn check_t1(kernels: KernelChoice, effort: Effort) -> Tally {
             .normalize();
             let ray = ray_through(target + h * rng.log_uniform(1.0, 100.0) * steep, target);
             let hit = around.iter().any(|&(i, j)| {
-                mesh.quads[j][i]
-                    .intersect(&ray, f64::INFINITY, kernels)
+                kernels
+                    .intersect(&mesh.quads[j][i], &ray, f64::INFINITY)
                     .is_some()
             });
             tally.record(hit);
@@ -135,8 +138,8 @@ pub(super) fn check_t2(kernels: KernelChoice, effort: Effort) -> Tally {
             };
         let shape = Shape::Polygon(quad);
         tally.record(
-            shape
-                .intersect(&ray_through(origin, target), f64::INFINITY, kernels)
+            kernels
+                .intersect(&shape, &ray_through(origin, target), f64::INFINITY)
                 .is_some(),
         );
     }
@@ -180,14 +183,14 @@ pub(super) fn check_t3(kernels: KernelChoice, effort: Effort) -> Tally {
         let extent = v.iter().map(|p| p.length()).fold(0.0, f64::max);
         let origin = target + extent * rng.hemisphere(normal);
         let ray = ray_through(origin, target);
-        let Some(hit) = shape.intersect(&ray, f64::INFINITY, kernels) else {
+        let Some(hit) = kernels.intersect(&shape, &ray, f64::INFINITY) else {
             continue;
         };
-        let surface = shape.surface_point(&ray, &hit);
+        let surface = Robust.surface_point(&shape, &ray, &hit);
         for _ in 0..per_triangle {
             let w = rng.unit_vector();
-            let spawned = Ray::new(surface.spawn_origin(w, kernels), w);
-            tally.record(shape.intersect(&spawned, f64::INFINITY, kernels).is_none());
+            let spawned = Ray::new(kernels.spawn(&surface, w), w);
+            tally.record(kernels.intersect(&shape, &spawned, f64::INFINITY).is_none());
         }
     }
     tally
@@ -216,7 +219,7 @@ pub(super) fn check_t4(kernels: KernelChoice, effort: Effort) -> Tally {
             - 3.0 * scale * d;
         let origin = Vec3::new(origin.x, centre.y + height, origin.z);
         let ray = Ray::new(origin, d);
-        let hit = plane.intersect(&ray, f64::INFINITY, kernels);
+        let hit = kernels.intersect(&plane, &ray, f64::INFINITY);
         tally.record(hit.is_none());
 
         // A tilted polygon and a ray in its plane up to rounding (n · d ≈ u): the rounded
@@ -228,7 +231,7 @@ pub(super) fn check_t4(kernels: KernelChoice, effort: Effort) -> Tally {
         let along = rng.perpendicular(n);
         let ray = Ray::new(centre - 3.0 * scale * along, along);
         let shape = Shape::Polygon(quad);
-        let hit = shape.intersect(&ray, f64::INFINITY, kernels);
+        let hit = kernels.intersect(&shape, &ray, f64::INFINITY);
         tally.record(hit.is_none_or(|h| {
             let off_plane = (ray.at(h.t) - centre).dot(n).abs();
             h.t.is_finite() && off_plane <= 8.0 * U * (centre.length() + 4.0 * scale)

@@ -5,10 +5,13 @@
 use super::catalogue::Effort;
 use super::report::Tally;
 use super::U;
-use crate::geometry::{Cone, Cylinder, KernelChoice, Shape};
+use crate::geometry::{Cone, Cylinder, Shape};
 use crate::ground::math::{permute, Vec3};
 use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
+use crate::stages::choice::KernelChoice;
+use crate::stages::intersection::Intersect;
+use crate::stages::kernels::Robust;
 
 /// Q1's band around the silhouette, as a fraction of the radius: inside it either answer
 /// is right.
@@ -54,7 +57,7 @@ pub(super) fn check_q1(kernels: KernelChoice, effort: Effort) -> Tally {
             let shape = tube(cone, d, b, r, axes, flip);
             let direction = permute(Vec3::Z * flip, axes.0, axes.1, axes.2);
             let ray = Ray::new(Vec3::ZERO, direction);
-            let hit = shape.intersect(&ray, f64::INFINITY, kernels);
+            let hit = kernels.intersect(&shape, &ray, f64::INFINITY);
             let ok = if impact < 1.0 {
                 let exact = d - (r * r - b * b).sqrt();
                 hit.is_some_and(|h| (h.t - exact).abs() <= 16.0 * U * (d + r))
@@ -91,11 +94,11 @@ pub(super) fn check_q2(kernels: KernelChoice, effort: Effort) -> Tally {
             let across = rng.perpendicular(axis);
             let target = centre + radius * across;
             let ray = Ray::new(target + 10.0 * radius * across, -across);
-            let Some(hit) = shape.intersect(&ray, f64::INFINITY, kernels) else {
+            let Some(hit) = kernels.intersect(&shape, &ray, f64::INFINITY) else {
                 tally.record(false);
                 continue;
             };
-            let surface = shape.surface_point(&ray, &hit);
+            let surface = Robust.surface_point(&shape, &ray, &hit);
             let n = surface.outward_normal;
             let w = {
                 let w = rng.hemisphere(-n);
@@ -107,8 +110,8 @@ pub(super) fn check_q2(kernels: KernelChoice, effort: Effort) -> Tally {
             if chord < 1e-3 * radius || chord * w.dot(axis).abs() > 400.0 * radius {
                 continue;
             }
-            let spawned = Ray::new(surface.spawn_origin(w, kernels), w);
-            let again = shape.intersect(&spawned, f64::INFINITY, kernels);
+            let spawned = Ray::new(kernels.spawn(&surface, w), w);
+            let again = kernels.intersect(&shape, &spawned, f64::INFINITY);
             let offset = (spawned.origin - surface.point).length();
             let tolerance = 1e-6 * chord
                 + (64.0 * U * (centre.length() + radius) + 2.0 * offset)

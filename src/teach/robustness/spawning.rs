@@ -7,12 +7,14 @@
 use super::catalogue::Effort;
 use super::report::Tally;
 use super::setup::{floor, floor_vertices, ray_through, tilted_quad};
-use crate::geometry::{KernelChoice, Polygon, Shape, Sphere, SurfacePoint};
+use crate::geometry::{Polygon, Shape, Sphere, SurfacePoint};
 use crate::ground::math::{Color, Vec3};
 use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
 use crate::scene::light::PointLight;
-use crate::stages::shadow::shadow_ray;
+use crate::stages::choice::KernelChoice;
+use crate::stages::intersection::Intersect;
+use crate::stages::kernels::Robust;
 
 /// A sphere of radius `r` at a random place (up to 10⁵ from the origin), hit from outside
 /// by a ray from a random direction; returns the sphere and the surface point. `None`
@@ -28,8 +30,8 @@ fn hit_sphere(rng: &mut Rng, radius: f64) -> Option<(Shape, SurfacePoint)> {
     let ray = ray_through(origin, target);
     // The hit point is found with the robust test for both variants, so that only the
     // spawning and the re-test differ.
-    let hit = shape.intersect(&ray, f64::INFINITY, KernelChoice::Robust)?;
-    let surface = shape.surface_point(&ray, &hit);
+    let hit = KernelChoice::Robust.intersect(&shape, &ray, f64::INFINITY)?;
+    let surface = Robust.surface_point(&shape, &ray, &hit);
     Some((shape, surface))
 }
 
@@ -46,8 +48,8 @@ pub(super) fn check_r1(kernels: KernelChoice, effort: Effort) -> Tally {
                 continue;
             };
             let w = rng.hemisphere(surface.outward_normal);
-            let ray = Ray::new(surface.spawn_origin(w, kernels), w);
-            tally.record(shape.intersect(&ray, f64::INFINITY, kernels).is_none());
+            let ray = Ray::new(kernels.spawn(&surface, w), w);
+            tally.record(kernels.intersect(&shape, &ray, f64::INFINITY).is_none());
         }
     }
     tally
@@ -64,8 +66,8 @@ pub(super) fn check_r2(kernels: KernelChoice, effort: Effort) -> Tally {
                 continue;
             };
             let w = rng.hemisphere(-surface.outward_normal);
-            let ray = Ray::new(surface.spawn_origin(w, kernels), w);
-            tally.record(shape.intersect(&ray, f64::INFINITY, kernels).is_some());
+            let ray = Ray::new(kernels.spawn(&surface, w), w);
+            tally.record(kernels.intersect(&shape, &ray, f64::INFINITY).is_some());
         }
     }
     tally
@@ -82,8 +84,8 @@ pub(super) fn check_r3(kernels: KernelChoice, effort: Effort) -> Tally {
             };
             let n = surface.outward_normal;
             let w = (rng.log_uniform(1e-6, 1e-3) * n + rng.perpendicular(n)).normalize();
-            let ray = Ray::new(surface.spawn_origin(w, kernels), w);
-            tally.record(shape.intersect(&ray, f64::INFINITY, kernels).is_none());
+            let ray = Ray::new(kernels.spawn(&surface, w), w);
+            tally.record(kernels.intersect(&shape, &ray, f64::INFINITY).is_none());
         }
     }
     tally
@@ -114,19 +116,19 @@ pub(super) fn check_r4(kernels: KernelChoice, effort: Effort) -> Tally {
         let ray = ray_through(eye, spot);
         // The floor point is found by the robust test for both variants: only the shadow
         // ray differs.
-        let Some(hit) = floor.intersect(&ray, f64::INFINITY, KernelChoice::Robust) else {
+        let Some(hit) = KernelChoice::Robust.intersect(&floor, &ray, f64::INFINITY) else {
             continue;
         };
-        let surface = floor.surface_point(&ray, &hit);
+        let surface = Robust.surface_point(&floor, &ray, &hit);
         let light = PointLight {
             position: centre + radius * Vec3::new(rng.range(-0.2, 0.2), 10.0, rng.range(-0.2, 0.2)),
             color: Color::ONE,
         };
-        let Some((shadow, t_max)) = shadow_ray(&surface, &light, kernels) else {
+        let Some((shadow, t_max)) = kernels.shadow_ray(&surface, &light) else {
             continue;
         };
         let mut crossings = 0;
-        sphere.crossings(&shadow, t_max, kernels, |_| crossings += 1);
+        kernels.crossings(&sphere, &shadow, t_max, |_| crossings += 1);
         tally.record(crossings > 0);
     }
     tally
@@ -150,10 +152,10 @@ pub(super) fn check_r5(kernels: KernelChoice, effort: Effort) -> Tally {
         let ray = ray_through(spot + scale * Vec3::new(0.3, 0.5, -0.2), spot);
         // The floor point is found by the robust test for both variants: only the shadow
         // ray differs.
-        let Some(hit) = floor.intersect(&ray, f64::INFINITY, KernelChoice::Robust) else {
+        let Some(hit) = KernelChoice::Robust.intersect(&floor, &ray, f64::INFINITY) else {
             continue;
         };
-        let surface = floor.surface_point(&ray, &hit);
+        let surface = Robust.surface_point(&floor, &ray, &hit);
         let lamp = Vec3::new(
             ceiling_centre.x + scale * rng.range(-5.0, 5.0),
             ceiling_centre.y,
@@ -163,11 +165,11 @@ pub(super) fn check_r5(kernels: KernelChoice, effort: Effort) -> Tally {
             position: lamp,
             color: Color::ONE,
         };
-        let Some((shadow, t_max)) = shadow_ray(&surface, &light, kernels) else {
+        let Some((shadow, t_max)) = kernels.shadow_ray(&surface, &light) else {
             continue;
         };
         let mut crossings = 0;
-        ceiling.crossings(&shadow, t_max, kernels, |_| crossings += 1);
+        kernels.crossings(&ceiling, &shadow, t_max, |_| crossings += 1);
         tally.record(crossings == 0);
     }
     tally
@@ -194,13 +196,13 @@ pub(super) fn check_r6(kernels: KernelChoice, effort: Effort) -> Tally {
             let origin = centre + side * 3.0 * scale * rng.hemisphere(quad.normal);
             let shape = Shape::Polygon(quad);
             let ray = ray_through(origin, centre);
-            match shape.intersect(&ray, f64::INFINITY, kernels) {
-                Some(hit) => shape.surface_point(&ray, &hit),
+            match kernels.intersect(&shape, &ray, f64::INFINITY) {
+                Some(hit) => Robust.surface_point(&shape, &ray, &hit),
                 None => continue,
             }
         };
         let w = rng.unit_vector();
-        let offset = surface.spawn_origin(w, kernels) - surface.point;
+        let offset = kernels.spawn(&surface, w) - surface.point;
         let n = surface.outward_normal;
         tally.record(offset.dot(n).signum() == w.dot(n).signum() && offset.dot(n) != 0.0);
     }
@@ -222,11 +224,11 @@ pub(super) fn check_r7(kernels: KernelChoice, effort: Effort) -> Tally {
             Vec3::new(-0.0, -0.0, 0.0)
         };
         let ray = ray_through(spot + scale * rng.hemisphere(Vec3::Y), spot);
-        if let Some(hit) = plane.intersect(&ray, f64::INFINITY, kernels) {
-            let surface = plane.surface_point(&ray, &hit);
+        if let Some(hit) = kernels.intersect(&plane, &ray, f64::INFINITY) {
+            let surface = Robust.surface_point(&plane, &ray, &hit);
             let w = rng.hemisphere(Vec3::Y);
-            let up = Ray::new(surface.spawn_origin(w, kernels), w);
-            tally.record(plane.intersect(&up, f64::INFINITY, kernels).is_none());
+            let up = Ray::new(kernels.spawn(&surface, w), w);
+            tally.record(kernels.intersect(&plane, &up, f64::INFINITY).is_none());
         }
         let sphere = Shape::Sphere(Sphere {
             center: Vec3::ZERO,
@@ -234,11 +236,11 @@ pub(super) fn check_r7(kernels: KernelChoice, effort: Effort) -> Tally {
         });
         let axis = [Vec3::X, Vec3::NEG_Y, Vec3::Z][rng.below(3)];
         let ray = Ray::new(3.0 * scale * axis, -axis);
-        if let Some(hit) = sphere.intersect(&ray, f64::INFINITY, kernels) {
-            let surface = sphere.surface_point(&ray, &hit);
+        if let Some(hit) = kernels.intersect(&sphere, &ray, f64::INFINITY) {
+            let surface = Robust.surface_point(&sphere, &ray, &hit);
             let w = rng.hemisphere(surface.outward_normal);
-            let out = Ray::new(surface.spawn_origin(w, kernels), w);
-            tally.record(sphere.intersect(&out, f64::INFINITY, kernels).is_none());
+            let out = Ray::new(kernels.spawn(&surface, w), w);
+            tally.record(kernels.intersect(&sphere, &out, f64::INFINITY).is_none());
         }
     }
     tally

@@ -8,10 +8,11 @@ use super::oracle::sphere_roots_oracle;
 use super::report::Tally;
 use super::setup::ray_through;
 use super::U;
-use crate::geometry::{KernelChoice, Shape, Sphere};
+use crate::geometry::{Shape, Sphere};
 use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
+use crate::stages::choice::KernelChoice;
 
 /// The bound on a sphere root's error for a well-conditioned ray (Ray Tracing Gems ch. 7
 /// measured 5.6 u for the Hearn–Baker discriminant with stable roots).
@@ -66,7 +67,7 @@ pub(super) fn check_s1(kernels: KernelChoice, effort: Effort) -> Tally {
             if (impact - radius).abs() < S1_BAND * radius {
                 continue; // the silhouette band: either answer is right
             }
-            let hit = Shape::Sphere(sphere).intersect(&ray, f64::INFINITY, kernels);
+            let hit = kernels.intersect(&Shape::Sphere(sphere), &ray, f64::INFINITY);
             let ok = if impact > 0.9 * radius && impact < radius {
                 hit.is_some()
             } else if impact <= 0.9 * radius {
@@ -101,7 +102,7 @@ pub(super) fn check_s2(kernels: KernelChoice, effort: Effort) -> Tally {
         let origin = sphere.center + (radius + delta) * n;
         let direction = (-n + 0.5 * rng.range(0.0, 1.0) * rng.perpendicular(n)).normalize();
         let ray = Ray::new(origin, direction);
-        let hit = Shape::Sphere(sphere).intersect(&ray, f64::INFINITY, kernels);
+        let hit = kernels.intersect(&Shape::Sphere(sphere), &ray, f64::INFINITY);
         let ok = match (hit, first_positive(sphere_roots_oracle(&ray, &sphere))) {
             (Some(h), Some(exact)) => (h.t - exact).abs() <= sphere_t_tolerance(&ray, &sphere),
             (None, None) => true,
@@ -130,7 +131,7 @@ pub(super) fn check_s3(kernels: KernelChoice, effort: Effort) -> Tally {
         let height = (radius * radius - distance * distance).sqrt() - radius;
         let target = Vec3::new(distance * phi.cos(), height, distance * phi.sin());
         let ray = ray_through(eye, target);
-        let hit = Shape::Sphere(sphere).intersect(&ray, f64::INFINITY, kernels);
+        let hit = kernels.intersect(&Shape::Sphere(sphere), &ray, f64::INFINITY);
         let ok = match (hit, first_positive(sphere_roots_oracle(&ray, &sphere))) {
             (Some(h), Some(exact)) => {
                 // The eye's position relative to the centre, f = e − c, is itself rounded
@@ -178,7 +179,7 @@ pub(super) fn check_s4(kernels: KernelChoice, effort: Effort) -> Tally {
                 let origin = sphere.center - distance * d + impact * rng.perpendicular(d);
                 let ray = Ray::new(origin, d);
                 let shape = Shape::Sphere(sphere);
-                let hit = shape.intersect(&ray, f64::INFINITY, kernels);
+                let hit = kernels.intersect(&shape, &ray, f64::INFINITY);
                 // The point e + t d and its distance to c are rounded at the magnitudes of
                 // e, c and t: the residual is allowed 8 u of their sum.
                 let on_surface = |t: f64| {
@@ -187,7 +188,7 @@ pub(super) fn check_s4(kernels: KernelChoice, effort: Effort) -> Tally {
                     t.is_finite() && residual <= 8.0 * U * scale
                 };
                 let mut ok = hit.is_none_or(|h| on_surface(h.t));
-                shape.crossings(&ray, f64::INFINITY, kernels, |t| ok &= on_surface(t));
+                kernels.crossings(&shape, &ray, f64::INFINITY, |t| ok &= on_surface(t));
                 let resolvable = 10f64.powi(-k) * sphere.radius
                     > 8.0 * U * (origin.length() + sphere.center.length() + sphere.radius);
                 if resolvable {
@@ -213,11 +214,11 @@ pub(super) fn check_s5(kernels: KernelChoice, effort: Effort) -> Tally {
         };
         let shape = Shape::Sphere(sphere);
         let d = rng.unit_vector();
-        let from_centre = shape.intersect(&Ray::new(sphere.center, d), f64::INFINITY, kernels);
+        let from_centre = kernels.intersect(&shape, &Ray::new(sphere.center, d), f64::INFINITY);
         tally.record(from_centre.is_some_and(|h| (h.t - radius).abs() <= 4.0 * U * radius));
         let distance = radius * rng.log_uniform(2.0, 1e4);
         let ray = Ray::new(sphere.center - distance * d, d);
-        let through = shape.intersect(&ray, f64::INFINITY, kernels);
+        let through = kernels.intersect(&shape, &ray, f64::INFINITY);
         let exact = first_positive(sphere_roots_oracle(&ray, &sphere));
         tally.record(match (through, exact) {
             (Some(h), Some(e)) => {
@@ -245,7 +246,7 @@ pub(super) fn check_s6(kernels: KernelChoice, effort: Effort) -> Tally {
         };
         let origin = sphere.center + radius * rng.range(0.0, 0.99) * rng.unit_vector();
         let ray = Ray::new(origin, rng.unit_vector());
-        let hit = Shape::Sphere(sphere).intersect(&ray, f64::INFINITY, kernels);
+        let hit = kernels.intersect(&Shape::Sphere(sphere), &ray, f64::INFINITY);
         let ok = match (hit, sphere_roots_oracle(&ray, &sphere)) {
             (Some(h), Some((t0, t1))) => {
                 t0 < 0.0 && t1 > 0.0 && (h.t - t1).abs() <= sphere_t_tolerance(&ray, &sphere)
@@ -270,7 +271,7 @@ pub(super) fn check_s7(kernels: KernelChoice, effort: Effort) -> Tally {
             center: origin + radius * rng.log_uniform(1.01, 1e3) * back,
             radius,
         };
-        let hit = Shape::Sphere(sphere).intersect(&Ray::new(origin, d), f64::INFINITY, kernels);
+        let hit = kernels.intersect(&Shape::Sphere(sphere), &Ray::new(origin, d), f64::INFINITY);
         tally.record(hit.is_none());
     }
     tally

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use whitted::geometry::KernelChoice;
+use whitted::stages::choice::KernelChoice;
 use whitted::{NoRecorder, Tracer};
 
 /// Checks one input; panics on a failure (as the fuzzer expects).
