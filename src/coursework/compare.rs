@@ -22,11 +22,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::ground::math::{is_finite3, Color, Vec3, UNIT_ROUNDOFF};
+use crate::ground::math::{is_finite3, UNIT_ROUNDOFF};
 use crate::ground::ray::Ray;
 
 use super::call::{Answer, Call};
 use super::hints;
+use super::measure::{distance, largest};
 
 /// The `k` of each quantity's tolerance `k · u · scale` (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,20 +84,6 @@ pub struct Wrong {
     pub detail: String,
     /// What the mistake looks like, when it is a common one.
     pub hint: Option<String>,
-}
-
-fn largest(v: Vec3) -> f64 {
-    v.abs().max_element()
-}
-
-/// The largest component difference, infinite when either side is not a number.
-fn distance(a: Vec3, b: Vec3) -> f64 {
-    let d = largest(a - b);
-    if d.is_nan() || !is_finite3(a) || !is_finite3(b) {
-        f64::INFINITY
-    } else {
-        d
-    }
 }
 
 /// The scale of the answer's quantity for these inputs (module documentation).
@@ -291,15 +278,11 @@ fn shadow_ray(
     Verdict::Right
 }
 
-/// A colour's channels, for [`hints`]: true when `a` is within `k` u of `b` at scale `s`.
-pub(super) fn near(a: Color, b: Color, s: f64) -> bool {
-    distance(a, b) <= 1e6 * UNIT_ROUNDOFF * s.max(1.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::sphere::Sphere;
+    use crate::ground::math::{Color, Vec3};
     use crate::stages::kernels::{Kernels, Robust};
 
     fn sphere_call(d: Vec3) -> Call {

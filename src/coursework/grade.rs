@@ -17,7 +17,8 @@ use std::time::{Duration, Instant};
 use crate::stages::kernels::Kernels;
 
 use super::cases::Case;
-use super::run::{run_case, CaseResult, Status};
+use super::finding::Status;
+use super::run::{run_case, CaseResult};
 
 /// The mark of the line a child prints its result on.
 pub const RESULT_PREFIX: &str = "whitted-case-result: ";

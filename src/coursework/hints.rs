@@ -5,7 +5,7 @@ use crate::ground::math::{is_finite3, Color, Vec3};
 use crate::stages::refraction::{refract, refraction_radicand};
 
 use super::call::{Answer, Call};
-use super::compare::near;
+use super::measure::near;
 
 /// The common mistake that gives `yours`, if one does; or what else is plainly wrong with it.
 #[must_use]

@@ -76,9 +76,11 @@ pub mod cases;
 pub mod class;
 pub mod commands;
 pub mod compare;
+pub mod finding;
 pub mod grade;
 pub mod guard;
 mod hints;
+pub mod measure;
 pub mod report;
 pub mod run;
 pub mod scene_case;
@@ -95,10 +97,11 @@ pub use call::{Answer, Call};
 pub use cases::{Case, CaseFile, Visibility};
 pub use commands::{check, CheckOptions, SceneChoice};
 pub use compare::{Tolerance, Verdict, Wrong};
+pub use finding::{Finding, Status};
 pub use grade::Runner;
 pub use guard::Guarded;
 pub use report::Report;
-pub use run::{run_case, CaseResult, Finding, Status};
+pub use run::{run_case, CaseResult};
 
 /// What a student's `src/lib.rs` needs: the trait and the types its methods take.
 pub mod prelude {

@@ -7,7 +7,8 @@ use serde_json::{json, Value};
 
 use super::assignment::Assignment;
 use super::cases::Visibility;
-use super::run::{CaseResult, Finding, Status};
+use super::finding::{Finding, Status};
+use super::run::CaseResult;
 
 /// Every case's result, with what was graded.
 #[derive(Clone, Debug, PartialEq, Serialize)]

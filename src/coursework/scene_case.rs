@@ -24,9 +24,9 @@ use crate::tracer::Tracer;
 use super::attribute::{attribute, ray_of_call, Blame};
 use super::cases::SceneCase;
 use super::compare::Tolerance;
+use super::finding::{Finding, Status};
 use super::guard::Guarded;
 use super::hints;
-use super::run::{Finding, Status};
 
 /// The most differing pixels whose trees are compared before the case gives up looking.
 pub const MAX_PIXELS_EXAMINED: usize = 64;

@@ -17,8 +17,8 @@
 //! neighbouring polygon is evaluated from the same two numbers on both sides, so a ray
 //! aimed at the edge cannot slip between them.
 
-use super::polygon::{Polygon, RayFrame, NAIVE_PARALLEL_EPSILON};
-use crate::ground::math::{gamma, max_axis, Vec2, Vec3};
+use super::polygon::{dominant_plane, Polygon, RayFrame, NAIVE_PARALLEL_EPSILON};
+use crate::ground::math::{gamma, Vec2, Vec3};
 use crate::ground::ray::Ray;
 
 /// The number of edges of the closed outline `points` that the half-line from `p` along
@@ -49,20 +49,6 @@ pub fn crossings(points: &[Vec2], p: Vec2) -> usize {
         a = b;
     }
     count
-}
-
-/// The two axes of the coordinate plane onto which a polygon with normal `n` projects
-/// largest: the axis where `n` is largest is dropped, and the other two are kept in the
-/// order that keeps the outline counter-clockwise when `n` points along the dropped axis.
-#[must_use]
-pub fn dominant_plane(n: Vec3) -> (usize, usize) {
-    let drop = max_axis(n);
-    let (i, j) = ((drop + 1) % 3, (drop + 2) % 3);
-    if n[drop] >= 0.0 {
-        (i, j)
-    } else {
-        (j, i)
-    }
 }
 
 /// The lecture's plane hit and Haines' crossings test as printed: the naive variant for
@@ -299,12 +285,5 @@ mod tests {
             intersect_concave_polygon(&Ray::new(origin, back), &big, f64::INFINITY),
             None
         );
-    }
-
-    #[test]
-    fn dominant_plane_keeps_the_winding() {
-        assert_eq!(dominant_plane(Vec3::Z), (0, 1));
-        assert_eq!(dominant_plane(Vec3::NEG_Z), (1, 0));
-        assert_eq!(dominant_plane(Vec3::X), (1, 2));
     }
 }

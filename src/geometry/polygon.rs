@@ -221,7 +221,7 @@ fn winds_more_than_once(vertices: &[Vec3], normal: Vec3) -> bool {
 /// strictly on both sides of the other's line), in the coordinate plane where the polygon
 /// projects largest; `None` for a simple outline. Edge `i` runs from vertex `i` to the next.
 fn crossing_edges(vertices: &[Vec3], normal: Vec3) -> Option<(usize, usize)> {
-    let (i, j) = super::crossings::dominant_plane(normal);
+    let (i, j) = dominant_plane(normal);
     let p: Vec<Vec2> = vertices.iter().map(|v| Vec2::new(v[i], v[j])).collect();
     let n = p.len();
     let side = |a: Vec2, b: Vec2, c: Vec2| (b - a).perp_dot(c - a);
@@ -548,6 +548,20 @@ pub fn polygon_hit_point(polygon: &Polygon, fan: usize, b: [f64; 3]) -> (Vec3, V
     (point, gamma(7) * abs_sum)
 }
 
+/// The two axes of the coordinate plane onto which a polygon with normal `n` projects
+/// largest: the axis where `n` is largest is dropped, and the other two are kept in the
+/// order that keeps the outline counter-clockwise when `n` points along the dropped axis.
+#[must_use]
+pub fn dominant_plane(n: Vec3) -> (usize, usize) {
+    let drop = max_axis(n);
+    let (i, j) = ((drop + 1) % 3, (drop + 2) % 3);
+    if n[drop] >= 0.0 {
+        (i, j)
+    } else {
+        (j, i)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -674,5 +688,12 @@ mod tests {
         let (q, _) = polygon_hit_point(&poly, fan, b);
         assert!((p - q).length() < 1e-12);
         assert!(b.iter().all(|&w| w >= 0.0));
+    }
+
+    #[test]
+    fn dominant_plane_keeps_the_winding() {
+        assert_eq!(dominant_plane(Vec3::Z), (0, 1));
+        assert_eq!(dominant_plane(Vec3::NEG_Z), (1, 0));
+        assert_eq!(dominant_plane(Vec3::X), (1, 2));
     }
 }

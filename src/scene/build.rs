@@ -22,11 +22,6 @@ use crate::scene::light::PointLight;
 use crate::scene::material::Material;
 use crate::scene::texture::Texture;
 
-/// A file's `[x, y, z]` as a vector.
-pub(super) fn vec3(v: [f64; 3]) -> Vec3 {
-    Vec3::from_array(v)
-}
-
 /// Checks the parsed file and builds the scene; on failure, every problem found.
 pub(super) fn build(
     file: SceneFile,
@@ -72,16 +67,18 @@ pub(super) fn build(
         );
     }
     let camera = Camera::look_at(
-        vec3(c.eye),
-        vec3(c.look_at),
-        vec3(c.up),
+        Vec3::from_array(c.eye),
+        Vec3::from_array(c.look_at),
+        Vec3::from_array(c.up),
         c.fov_deg,
         width,
         height,
     );
     if camera.is_none() && eye_ok && look_ok && up_ok {
         // The largest coordinate difference: a length would underflow to 0.
-        let apart = (vec3(c.look_at) - vec3(c.eye)).abs().max_element();
+        let apart = (Vec3::from_array(c.look_at) - Vec3::from_array(c.eye))
+            .abs()
+            .max_element();
         if c.eye == c.look_at {
             check.fail(
                 "camera.look_at",
@@ -90,7 +87,10 @@ pub(super) fn build(
                     numbers(&c.look_at)
                 ),
             );
-        } else if (vec3(c.look_at) - vec3(c.eye)).try_normalize().is_none() {
+        } else if (Vec3::from_array(c.look_at) - Vec3::from_array(c.eye))
+            .try_normalize()
+            .is_none()
+        {
             check.fail(
                 "camera.look_at",
                 format!(
@@ -152,8 +152,8 @@ pub(super) fn build(
         check.finite(&format!("lights[{i}].position"), &light.position);
         check.non_negative(&format!("lights[{i}].color"), &light.color, MAX_INTENSITY);
         lights.push(PointLight {
-            position: vec3(light.position),
-            color: vec3(light.color),
+            position: Vec3::from_array(light.position),
+            color: Vec3::from_array(light.color),
         });
     }
 
@@ -202,7 +202,7 @@ pub(super) fn build(
         material_index.insert(name.clone(), materials.len());
         materials.push(Material {
             name: name.clone(),
-            color: vec3(m.color),
+            color: Vec3::from_array(m.color),
             kd: m.kd,
             ks: m.ks,
             kt: m.kt,
@@ -357,8 +357,8 @@ pub(super) fn build(
     Ok(Scene {
         path: Some(path.to_path_buf()),
         camera,
-        background: vec3(file.background),
-        ambient: vec3(file.ambient),
+        background: Vec3::from_array(file.background),
+        ambient: Vec3::from_array(file.ambient),
         max_depth: file.max_depth,
         max_rays: file.max_rays_per_pixel,
         min_weight: file.min_weight,
@@ -385,7 +385,7 @@ fn build_sphere(s: &SphereFile, at: &str, check: &mut Checker) -> Option<Shape> 
     }
     center_ok.then(|| {
         Shape::Sphere(Sphere {
-            center: vec3(s.center),
+            center: Vec3::from_array(s.center),
             radius: s.radius,
         })
     })
@@ -423,7 +423,7 @@ fn build_polygon(
     let uvs =
         p.uv.as_ref()
             .map(|uv| uv.iter().map(|&[u, v]| Vec2::new(u, v)).collect());
-    let vertices: Vec<Vec3> = p.vertices.iter().copied().map(vec3).collect();
+    let vertices: Vec<Vec3> = p.vertices.iter().copied().map(Vec3::from_array).collect();
     let polygon = if p.concave {
         Polygon::with_concave(vertices, uvs)
     } else {
@@ -489,8 +489,8 @@ fn build_texture(
                 return None;
             }
             Some(Texture::Checker {
-                even: vec3(*even),
-                odd: vec3(*odd),
+                even: Vec3::from_array(*even),
+                odd: Vec3::from_array(*odd),
                 size: *size,
             })
         }

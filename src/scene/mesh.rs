@@ -6,7 +6,6 @@
 use std::io::Read;
 use std::path::Path;
 
-use super::build::vec3;
 use super::check::{Checker, LoadOptions, MAX_COORDINATE};
 use super::file::MeshFile;
 use crate::geometry::{Shape, Triangle};
@@ -208,7 +207,7 @@ fn placement(m: &MeshFile, at: &str, check: &mut Checker) -> Option<Placement> {
         Some(r) => {
             let axis_ok = check.finite(&format!("{at}.mesh.rotate.axis"), &r.axis)
                 & check.finite(&format!("{at}.mesh.rotate.deg"), &[r.deg]);
-            match vec3(r.axis).try_normalize() {
+            match Vec3::from_array(r.axis).try_normalize() {
                 Some(axis) if axis_ok => glam::DMat3::from_axis_angle(axis, r.deg.to_radians()),
                 Some(_) => glam::DMat3::IDENTITY,
                 None => {
@@ -225,7 +224,7 @@ fn placement(m: &MeshFile, at: &str, check: &mut Checker) -> Option<Placement> {
     ok.then(|| Placement {
         scale: m.scale,
         rotation,
-        translate: vec3(m.translate),
+        translate: Vec3::from_array(m.translate),
     })
 }
 

@@ -2,11 +2,10 @@
 //! normals), open cylinders and open cones. Each value is checked as it is built, with the
 //! JSON path of what is wrong.
 
-use super::build::vec3;
 use super::check::{Checker, MAX_COORDINATE};
 use super::file::{ConeFile, CylinderFile, ObjectFile, TriangleFile};
 use crate::geometry::{AxialError, Cone, Cylinder, Shape, Triangle, TriangleError};
-use crate::ground::math::Vec2;
+use crate::ground::math::{Vec2, Vec3};
 
 /// The shape of an object that has a `triangle`, `cylinder` or `cone` field.
 pub(super) fn build_other(o: &ObjectFile, at: &str, check: &mut Checker) -> Option<Shape> {
@@ -33,9 +32,9 @@ fn build_triangle(t: &TriangleFile, at: &str, check: &mut Checker) -> Option<Sha
     if !finite {
         return None;
     }
-    let normals = t.normals.map(|n| n.map(vec3));
+    let normals = t.normals.map(|n| n.map(Vec3::from_array));
     let uvs = t.uv.map(|uv| uv.map(|[u, v]| Vec2::new(u, v)));
-    match Triangle::new(t.vertices.map(vec3), normals, uvs) {
+    match Triangle::new(t.vertices.map(Vec3::from_array), normals, uvs) {
         Ok(triangle) => Some(Shape::Triangle(triangle)),
         Err(why) => {
             let path = match why {
@@ -76,7 +75,7 @@ fn build_cylinder(c: &CylinderFile, at: &str, check: &mut Checker) -> Option<Sha
     if !(ends && radius) {
         return None;
     }
-    match Cylinder::new(vec3(c.base), vec3(c.top), c.radius) {
+    match Cylinder::new(Vec3::from_array(c.base), Vec3::from_array(c.top), c.radius) {
         Ok(cylinder) => Some(Shape::Cylinder(cylinder)),
         Err(why) => {
             no_axis(check, at, "cylinder", why);
@@ -100,7 +99,12 @@ fn build_cone(c: &ConeFile, at: &str, check: &mut Checker) -> Option<Shape> {
         );
         return None;
     }
-    match Cone::new(vec3(c.base), c.base_radius, vec3(c.top), c.top_radius) {
+    match Cone::new(
+        Vec3::from_array(c.base),
+        c.base_radius,
+        Vec3::from_array(c.top),
+        c.top_radius,
+    ) {
         Ok(cone) => Some(Shape::Cone(cone)),
         Err(why) => {
             no_axis(check, at, "cone", why);

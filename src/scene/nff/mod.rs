@@ -18,6 +18,7 @@
 //! The token stream is in `lexer`, the record positions and that map in `spots`, the
 //! choices and the notes that state them in `mapping`; this module reads the records.
 
+use crate::ground::math::Vec3;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -433,7 +434,7 @@ impl<'t> Reader<'t> {
                     vertices.push(self.numbers(&mut record, "p", format_args!("vertex {k}"))?);
                 }
                 let points: Vec<crate::ground::math::Vec3> =
-                    vertices.iter().copied().map(super::build::vec3).collect();
+                    vertices.iter().copied().map(Vec3::from_array).collect();
                 let concave = matches!(
                     crate::geometry::Polygon::new(points, None),
                     Err(crate::geometry::PolygonError::NotConvex(_))
@@ -461,7 +462,7 @@ impl<'t> Reader<'t> {
                 // A patch of more than three vertices is a fan of triangles around vertex 0,
                 // which covers it only when it is convex.
                 let points: Vec<crate::ground::math::Vec3> =
-                    corners.iter().map(|c| super::build::vec3(c.0)).collect();
+                    corners.iter().map(|c| Vec3::from_array(c.0)).collect();
                 if n > 3
                     && matches!(
                         crate::geometry::Polygon::new(points, None),

@@ -8,9 +8,6 @@ use serde::Serialize;
 use crate::ground::math::Color;
 use crate::tracer::render::Image;
 
-use super::report::Measurement;
-use super::sweep::Axis;
-
 /// One eighth-bit step: the tolerance of "within 1/255".
 pub const ONE_STEP: f64 = 1.0 / 255.0;
 
@@ -83,27 +80,6 @@ pub fn image_error(image: &Image, reference: &Image) -> ImageError {
         psnr_db: (rmse > 0.0).then(|| -20.0 * rmse.log10()),
         max_difference,
         share_over_one_step: over as f64 / count,
-    }
-}
-
-/// Marks, on each axis, the setting within 1/255 that traces the fewest rays (the faster
-/// one between settings tracing as many).
-pub fn mark_cheapest(measurements: &mut [Measurement]) {
-    for axis in Axis::ALL {
-        let best = measurements
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| m.setting.axis == axis && m.within_one_step)
-            .min_by(|(_, a), (_, b)| {
-                a.rays
-                    .total()
-                    .cmp(&b.rays.total())
-                    .then(a.trace_s.median.total_cmp(&b.trace_s.median))
-            })
-            .map(|(i, _)| i);
-        if let Some(i) = best {
-            measurements[i].cheapest = true;
-        }
     }
 }
 

@@ -42,6 +42,7 @@
 //! scene and encodes the PNG (in memory). Ray counts come from one more run with a
 //! [`Stats`](crate::record::stats::Stats) recorder, which is not timed: the timed runs record nothing.
 
+pub mod axes;
 pub mod heat;
 #[cfg(feature = "cli")]
 pub mod layout;
@@ -60,14 +61,14 @@ use crate::scene::Scene;
 use crate::stages::sampling::Sampling;
 use crate::tracer::render::Image;
 
+pub use axes::{in_f32, in_f64, quick_size, sweep, Axis, Setting, Settings, Timing};
 pub use heat::{heat_color, heat_map, with_colour_scale, with_scale_size};
-pub use metrics::{
-    image_error, mark_cheapest, pareto_front, pixel_difference, ImageError, ONE_STEP, STRAY_SHARE,
-};
+pub use metrics::{image_error, pareto_front, pixel_difference, ImageError, ONE_STEP, STRAY_SHARE};
 #[cfg(feature = "cli")]
 pub use plot::plot_svg;
-pub use report::{csv_text, table_text, CostReport, HeatMap, Measurement, Reference};
-pub use sweep::{in_f32, in_f64, quick_size, sweep, Axis, Setting, Settings, Timing};
+pub use report::{
+    csv_text, mark_cheapest, table_text, CostReport, HeatMap, Measurement, Reference,
+};
 
 /// The reference's `max_depth` (unless the scene asks for more).
 pub const REFERENCE_MAX_DEPTH: u32 = 16;

@@ -8,11 +8,11 @@ use plotters::prelude::*;
 
 use crate::ground::error::{Error, Result};
 
+use super::axes::Axis;
 use super::layout::{decade_ticks, keep_end, place_labels, text_size, time_ticks, wrap};
 use super::layout::{Marker, Rect, Segment, TEXT_TOP};
 use super::metrics::{pareto_front, ONE_STEP};
 use super::report::CostReport;
-use super::sweep::Axis;
 
 /// RMSE below this (including 0, identical) is drawn on the bottom edge.
 const FLOOR: f64 = 1e-7;

@@ -10,8 +10,8 @@ use crate::record::stats::{RayCounts, ShadowCounts, Terminations};
 use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::Sampling;
 
+use super::axes::{Axis, Setting, Settings, Timing};
 use super::metrics::ImageError;
-use super::sweep::{Axis, Setting, Settings, Timing};
 
 /// What one setting cost and what it lost.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -88,6 +88,27 @@ impl CostReport {
             .iter()
             .filter(|m| m.setting.axis == axis)
             .collect()
+    }
+}
+
+/// Marks, on each axis, the setting within 1/255 that traces the fewest rays (the faster
+/// one between settings tracing as many).
+pub fn mark_cheapest(measurements: &mut [Measurement]) {
+    for axis in Axis::ALL {
+        let best = measurements
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.setting.axis == axis && m.within_one_step)
+            .min_by(|(_, a), (_, b)| {
+                a.rays
+                    .total()
+                    .cmp(&b.rays.total())
+                    .then(a.trace_s.median.total_cmp(&b.trace_s.median))
+            })
+            .map(|(i, _)| i);
+        if let Some(i) = best {
+            measurements[i].cheapest = true;
+        }
     }
 }
 

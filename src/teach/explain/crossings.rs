@@ -3,7 +3,8 @@
 //! edge test, which holds only for convex polygons (Haines, "Point in Polygon Strategies",
 //! Graphics Gems IV). The step's title says which test ran.
 
-use crate::geometry::crossings::{crossings, dominant_plane};
+use crate::geometry::crossings::crossings;
+use crate::geometry::polygon::dominant_plane;
 use crate::geometry::Polygon;
 use crate::ground::math::Vec2;
 use crate::ground::ray::Ray;

@@ -2,9 +2,9 @@
 //! with it (a room of size 10ᵏ seen from 10ᵏ away), where the lecture's `P = e + forward +
 //! u·right + v·up` is rounded to the eye's magnitude before `e` is subtracted again.
 
-use super::catalogue::Effort;
 use super::oracle::Dd;
-use super::report::Tally;
+use super::trial::Effort;
+use super::trial::Tally;
 use super::U;
 use crate::ground::math::Vec3;
 use crate::ground::rng::Rng;

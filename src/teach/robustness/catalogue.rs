@@ -11,26 +11,10 @@ use super::concave::check_t7;
 use super::polygons::{check_t1, check_t2, check_t3, check_t4, check_t5};
 use super::quadrics::{check_q1, check_q2};
 use super::refraction::{check_f1, check_f2, check_f3, check_f4, check_f5};
-use super::report::Tally;
 use super::spawning::{check_r1, check_r2, check_r3, check_r4, check_r5, check_r6, check_r7};
 use super::spheres::{check_s1, check_s2, check_s3, check_s4, check_s5, check_s6, check_s7};
+use super::trial::{Effort, Tally};
 use crate::stages::choice::KernelChoice;
-
-/// How many trials each case runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Effort {
-    /// Trials per configuration (per scale, per distance, ...).
-    pub per_config: usize,
-}
-
-impl Effort {
-    /// The catalogue's counts: 10⁵ trials per scale.
-    pub const FULL: Self = Self {
-        per_config: 100_000,
-    };
-    /// A quick run: 2 000 trials per scale.
-    pub const QUICK: Self = Self { per_config: 2_000 };
-}
 
 /// One hard case of the catalogue.
 #[derive(Clone, Copy, Debug)]

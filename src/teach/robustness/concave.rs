@@ -2,9 +2,9 @@
 //! polygon shares with the convex one filling its notch. Each trial runs
 //! `Shape::intersect` on both with the kernels under test.
 
-use super::catalogue::Effort;
-use super::report::Tally;
 use super::setup::ray_through;
+use super::trial::Effort;
+use super::trial::Tally;
 use crate::geometry::{Polygon, Shape};
 use crate::ground::math::Vec3;
 use crate::ground::rng::Rng;

@@ -32,15 +32,17 @@ mod report;
 mod setup;
 mod spawning;
 mod spheres;
+mod trial;
 
 use std::time::{Duration, Instant};
 
 pub use crate::ground::rng::Rng;
-pub use catalogue::{Case, Effort, CASES};
+pub use catalogue::{Case, CASES};
 pub use oracle::{radicand_oracle, sphere_roots_oracle, Dd};
 pub use refraction::{critical_angle, hollow_glass_scene, refraction_chain};
-pub use report::{table, Row, Tally};
+pub use report::{table, Row};
 pub use spheres::sphere_t_tolerance;
+pub use trial::{Effort, Tally};
 
 use crate::ground::math::UNIT_ROUNDOFF;
 use crate::stages::choice::KernelChoice;

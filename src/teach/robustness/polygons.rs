@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use super::catalogue::Effort;
-use super::report::Tally;
 use super::setup::{floor, ray_through, tilted_quad};
+use super::trial::Effort;
+use super::trial::Tally;
 use super::U;
 use crate::geometry::{Polygon, Shape};
 use crate::ground::math::Vec3;

@@ -2,8 +2,8 @@
 //! cross a thin tube from the wall they start on. Each trial runs `Shape::intersect` with
 //! the kernels under test.
 
-use super::catalogue::Effort;
-use super::report::Tally;
+use super::trial::Effort;
+use super::trial::Tally;
 use super::U;
 use crate::geometry::{Cone, Cylinder, Shape};
 use crate::ground::math::{permute, Vec3};

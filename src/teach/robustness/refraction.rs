@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use super::catalogue::Effort;
 use super::oracle::radicand_oracle;
-use super::report::Tally;
+use super::trial::Effort;
+use super::trial::Tally;
 use super::U;
 use crate::ground::math::{is_finite3, Vec3};
 use crate::ground::ray::RayKind;

@@ -1,28 +1,10 @@
-//! The report: the [`Tally`] of one case's trials, a [`Row`] per case with both kernel
+//! The report: a [`Row`] per case with both kernel
 //! variants and their times, and the [`table`] that `whitted robustness` prints.
 
 use std::time::Duration;
 
 use super::catalogue::{Case, NOTES};
-
-/// Trials run and trials that broke the pass criterion.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Tally {
-    /// Trials run.
-    pub trials: u64,
-    /// Trials that broke the criterion.
-    pub failures: u64,
-}
-
-impl Tally {
-    /// Records one trial.
-    pub fn record(&mut self, ok: bool) {
-        self.trials += 1;
-        if !ok {
-            self.failures += 1;
-        }
-    }
-}
+use super::trial::Tally;
 
 /// One row of the table: a case run with both kernel variants.
 #[derive(Clone, Copy, Debug)]

@@ -4,9 +4,9 @@
 //! `SurfacePoint::spawn_origin` (or `shadow_ray`) and the kernels under test, then asks
 //! whether the surface left behind is hit again, or the occluder found.
 
-use super::catalogue::Effort;
-use super::report::Tally;
 use super::setup::{floor, floor_vertices, ray_through, tilted_quad};
+use super::trial::Effort;
+use super::trial::Tally;
 use crate::geometry::{Polygon, Shape, Sphere, SurfacePoint};
 use crate::ground::math::{Color, Vec3};
 use crate::ground::ray::Ray;

@@ -3,10 +3,10 @@
 //! runs `Shape::intersect` (and `Shape::crossings`) with the kernels under test and
 //! compares `t` with the double-double oracle within [`sphere_t_tolerance`].
 
-use super::catalogue::Effort;
 use super::oracle::sphere_roots_oracle;
-use super::report::Tally;
 use super::setup::ray_through;
+use super::trial::Effort;
+use super::trial::Tally;
 use super::U;
 use crate::geometry::{Shape, Sphere};
 use crate::ground::math::Vec3;
