@@ -333,6 +333,73 @@ fn strip_position(message: &str) -> String {
 mod tests {
     use super::super::file::MINIMAL;
     use super::*;
+    use crate::scene::effects::Effects;
+
+    // The scene is built as it is read ([`super::super::build`]): what the checks find.
+    #[test]
+    fn a_minimal_scene_loads_with_defaults() {
+        let scene = parse(MINIMAL, Path::new("mem.json")).unwrap();
+        assert_eq!(scene.max_depth, 5);
+        assert_eq!(scene.min_weight, 0.001);
+        assert_eq!(scene.objects[0].name, "sphere 0");
+        assert_eq!(scene.materials[0].specular, 0.0);
+        // No light, no ks, no kt, no texture: nothing but local shading runs.
+        assert_eq!(scene.effects.active, Effects::NONE);
+    }
+
+    #[test]
+    fn semantic_problems_are_all_reported() {
+        let text = MINIMAL
+            .replace("\"radius\": 1", "\"radius\": -1")
+            .replace("\"fov_deg\": 40", "\"fov_deg\": 180");
+        match parse(&text, Path::new("s.json")) {
+            Err(Error::Invalid { problems, .. }) => {
+                let paths: Vec<&str> = problems.iter().map(|p| p.json_path.as_str()).collect();
+                assert_eq!(paths, ["camera.fov_deg", "objects[0].sphere.radius"]);
+            }
+            other => panic!("expected invalid, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_size_given_by_the_caller_replaces_the_files() {
+        let text = MINIMAL.replace("\"width\": 4", "\"width\": 0");
+        assert!(parse(&text, Path::new("s.json")).is_err());
+        let options = LoadOptions {
+            width: Some(10),
+            ..LoadOptions::default()
+        };
+        let scene = parse_with(&text, Path::new("s.json"), &options).unwrap();
+        assert_eq!((scene.camera.width, scene.camera.height), (10, 3));
+        let small = LoadOptions {
+            max_pixels: 11,
+            ..LoadOptions::default()
+        };
+        match parse_with(MINIMAL, Path::new("s.json"), &small) {
+            Err(Error::Invalid { problems, .. }) => {
+                assert_eq!(problems[0].json_path, "camera.width");
+                assert!(problems[0].message.contains("--max-pixels 12"));
+            }
+            other => panic!("expected invalid, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn suspicious_values_are_warnings_not_errors() {
+        let text = MINIMAL.replace("\"kd\": 0.8", "\"kd\": 0.8, \"ks\": 0.5");
+        let scene = parse(&text, Path::new("s.json")).unwrap();
+        let paths: Vec<&str> = scene
+            .warnings
+            .iter()
+            .map(|w| w.json_path.as_str())
+            .collect();
+        // The minimal scene has no light and no ambient light: a black picture, said too.
+        assert_eq!(paths, ["materials.red", "objects"]);
+        assert_eq!(scene.warnings[0].line, 3);
+        assert!(scene.warnings[1]
+            .message
+            .contains("no lights and no ambient light"));
+    }
 
     #[test]
     fn a_file_is_read_only_within_its_limit() {

@@ -135,13 +135,13 @@ pub fn sheet_size(count: usize, width: u32, height: u32) -> (u64, u64) {
 /// `max_pixels` (its width and height each in 32 bits).
 ///
 /// # Errors
-/// [`crate::Error::Usage`] with the sheet's size, the limit and the flag that raises it.
+/// [`crate::ground::error::Error::Usage`] with the sheet's size, the limit and the flag that raises it.
 pub fn check_sheet_size(scene: &Scene, max_pixels: u64) -> Result<()> {
     let count = stage_scenes(scene).len();
     let (w, h) = sheet_size(count, scene.camera.width, scene.camera.height);
     let pixels = w * h;
     if pixels > max_pixels || u32::try_from(w).is_err() || u32::try_from(h).is_err() {
-        return Err(crate::Error::Usage(format!(
+        return Err(crate::ground::error::Error::Usage(format!(
             "the sheet of {count} stages of {}×{} would be {w}×{h} = {pixels} pixels, more than \
              the limit of {max_pixels}; make the panels smaller (--width, --height) or pass \
              --max-pixels {pixels}",

@@ -277,7 +277,7 @@ pub fn tree_nodes(tracer: &Tracer<'_>, x: u32, y: u32) -> u64 {
 /// over the limit.
 ///
 /// # Errors
-/// [`crate::Error::Usage`] naming the first pixel over the limit, its size and the flag that
+/// [`crate::ground::error::Error::Usage`] naming the first pixel over the limit, its size and the flag that
 /// raises the limit.
 pub fn check_tree_sizes(
     tracer: &Tracer<'_>,
@@ -290,7 +290,7 @@ pub fn check_tree_sizes(
     for (x, y) in pixels {
         let nodes = tree_nodes(tracer, x, y);
         if nodes > limit {
-            return Err(crate::Error::Usage(format!(
+            return Err(crate::ground::error::Error::Usage(format!(
                 "the ray tree of pixel {x},{y} has {nodes} nodes, more than the limit of \
                  {limit} for a tree that is recorded and written; raise it with \
                  --max-tree-nodes {nodes}, or make the tree smaller (--max-depth, \
