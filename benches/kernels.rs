@@ -19,8 +19,8 @@ use whitted::ground::ray::Ray;
 use whitted::ground::rng::Rng;
 use whitted::record::recorder::NoRecorder;
 use whitted::stages::choice::KernelChoice;
-use whitted::stages::intersection::Intersect;
 use whitted::stages::kernels::Robust;
+use whitted::stages::Stages;
 use whitted::tracer::render::{render, RenderOptions};
 use whitted::{scene, Tracer};
 
@@ -70,7 +70,7 @@ fn bench_intersections(c: &mut Criterion) {
                     for ray in &rays {
                         hits += usize::from(
                             kernels
-                                .intersect(&shape, black_box(ray), f64::INFINITY)
+                                .intersect(shape, black_box(ray), f64::INFINITY)
                                 .is_some(),
                         );
                     }

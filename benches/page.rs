@@ -4,7 +4,6 @@
 //! either target; the browser test (`tests/browser.rs`) checks that the same steps work,
 //! without timing them.
 
-#[allow(dead_code)]
 #[path = "../tests/support/page.rs"]
 mod page;
 #[path = "../tests/support/mod.rs"]

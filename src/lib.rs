@@ -75,5 +75,5 @@ pub use record::raytree::{PixelTree, RayNode, TreeRecorder};
 pub use record::recorder::{NoRecorder, Recorder};
 pub use scene::Scene;
 pub use search::Accel;
-pub use stages::kernels::Kernels;
+pub use stages::Stages;
 pub use tracer::Tracer;

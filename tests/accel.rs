@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use same_picture::{assert_same, generated, polygon, root, sphere, ALL_KERNELS};
 use whitted::search::AccelChoice;
 use whitted::stages::choice::KernelChoice;
-use whitted::stages::intersection::Intersect;
+use whitted::stages::Stages;
 use whitted::tracer::render::trace_pixels;
 use whitted::{scene, Tracer};
 

@@ -187,21 +187,38 @@ fn check_independently(call: &Call, answer: &Answer, either: bool) -> Result<(),
                 return Err(format!("n · L = {}, but the answer is {shoots}", n.dot(*l)));
             }
         }
-        (Call::ShadowRay { surface, lights, j }, Answer::ShadowRay(Some((ray, t_max)))) => {
-            let light = lights[*j].position;
-            let towards = light - ray.origin;
+        (Call::SpawnOrigin { surface, direction }, Answer::Point(origin)) => {
+            // Past the point's rounding error, on the side the ray leaves on, and close.
             let n = surface.outward_normal;
-            let side = (light - surface.point).dot(n).signum();
-            let off = (ray.origin - surface.point).dot(n) * side;
-            if !near(ray.direction, towards / towards.length(), 1e-15)
-                || off < 0.5 * n.abs().dot(surface.error)
+            let side = direction.dot(n).signum();
+            let off = (*origin - surface.point).dot(n) * side;
+            let needed = n.abs().dot(surface.error);
+            if off < 0.5 * needed || (*origin - surface.point).length() > 1e3 * needed.max(1e-300) {
+                return Err(format!(
+                    "{origin} is not just past the surface on the ray's side: off {off:e}, needed {needed:e}"
+                ));
+            }
+        }
+        (Call::ShadowRay { origin, light }, Answer::ShadowRay(Some((ray, t_max)))) => {
+            let towards = *light - *origin;
+            if ray.origin != *origin
+                || !near(ray.direction, towards / towards.length(), 1e-15)
                 || !(*t_max < towards.length() && *t_max > 0.999 * towards.length())
             {
                 return Err(format!(
-                    "the shadow ray {ray:?} to {t_max} does not leave the surface for light {j}: off {off:e}, needed {:e}, direction {}",
-                    n.abs().dot(surface.error),
-                    (ray.direction - towards / towards.length()).abs().max_element()
+                    "the shadow ray {ray:?} to {t_max} does not go from {origin} to the light at {light}"
                 ));
+            }
+        }
+        (Call::ShadowFilter { kt }, Answer::Number(share)) => {
+            // A crossing lets Kt of the light through.
+            if share != kt {
+                return Err(format!("{share} is not Kt = {kt}"));
+            }
+        }
+        (Call::Weights { weight, ks, kt }, Answer::Weights(ws, wt)) => {
+            if (*ws, *wt) != (weight * ks, weight * kt) {
+                return Err(format!("({ws}, {wt}) is not (weight · Ks, weight · Kt)"));
             }
         }
         (Call::Reflect { d, n }, Answer::Vector(r)) => {
@@ -215,6 +232,8 @@ fn check_independently(call: &Call, answer: &Answer, either: bool) -> Result<(),
             }
         }
         (Call::Refract { d, n, eta_i, eta_t }, Answer::Direction(t)) => {
+            // The normal on the outside of the surface, turned to face the ray.
+            let n = &if d.dot(*n) > 0.0 { -*n } else { *n };
             let cos_i = -d.dot(*n);
             let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
             match t {
@@ -328,10 +347,11 @@ fn coursework_new_writes_a_project_and_never_over_a_students_work() {
     );
     let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
     assert!(lib.contains("fn shoots_shadow_ray(&self, n: Vec3, l: Vec3) -> bool"));
-    assert!(lib.contains("fn shadow_ray(&self, surface: &SurfacePoint"));
+    assert!(lib.contains("fn shadow_ray(&self, origin: Vec3, light: &PointLight)"));
+    assert!(lib.contains("fn shadow_filter(&self, kt: f64) -> f64"));
     let main = std::fs::read_to_string(dir.join("src/main.rs")).unwrap();
     assert!(
-        main.contains("Assignment::Shadows, &shadows_stages::Stages"),
+        main.contains("Assignment::Shadows, &shadows_stages::MyStages"),
         "{main}"
     );
 

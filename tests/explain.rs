@@ -443,7 +443,8 @@ fn functions_named_in_the_lessons_exist() {
             let source = std::fs::read_to_string(root().join(&file))
                 .unwrap_or_else(|e| panic!("{}: {file}: {e}", path.display()));
             let found = whitted::teach::explain::formulas::doc_comment_of(&source, name).is_some()
-                || source.contains(&format!("pub struct {name}"));
+                || source.contains(&format!("pub struct {name}"))
+                || source.contains(&format!("pub trait {name}"));
             assert!(found, "{}: no {function} in {file}", path.display());
             named += 1;
         }

@@ -1,6 +1,6 @@
-//! The assignments a course can set: which [`Kernels`](crate::stages::kernels::Kernels) methods the student
-//! writes, the lesson that teaches them, the formulas of the catalogue they compute and the
-//! scenes their work is rendered in.
+//! The assignments a course can set: which unit of the stages ([`crate::stages`]) the
+//! student writes, whole, the lesson that teaches it, the formulas of the catalogue it
+//! computes and the scenes the student's work is rendered in.
 
 use std::fmt;
 
@@ -26,61 +26,88 @@ pub enum Assignment {
     Recursion,
 }
 
-/// One method of [`crate::stages::kernels::Kernels`] that an assignment asks for.
+/// One method of a stage's unit ([`crate::stages`]) that an assignment asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
-    /// `Kernels::intersect_sphere`.
+    /// `SphereIntersection::intersect_sphere`.
     IntersectSphere,
-    /// `Kernels::sphere_normal`.
+    /// `SphereIntersection::sphere_normal`.
     SphereNormal,
-    /// `Kernels::intersect_polygon`.
+    /// `Spawning::spawn_origin`.
+    SpawnOrigin,
+    /// `PolygonIntersection::intersect_polygon`.
     IntersectPolygon,
-    /// `Kernels::ambient`.
+    /// `Shading::ambient`.
     Ambient,
-    /// `Kernels::light_intensity`.
+    /// `Shading::light_intensity`.
     LightIntensity,
-    /// `Kernels::shoots_shadow_ray`.
+    /// `Shadows::shoots_shadow_ray`.
     ShootsShadowRay,
-    /// `Kernels::shadow_ray`.
+    /// `Shadows::shadow_ray`.
     ShadowRay,
-    /// `Kernels::reflect`.
+    /// `Shadows::shadow_filter`.
+    ShadowFilter,
+    /// `Reflection::reflect`.
     Reflect,
-    /// `Kernels::refract`.
+    /// `Refraction::refract`.
     Refract,
-    /// `Kernels::combine`.
+    /// `Recursion::weights`.
+    Weights,
+    /// `Recursion::combine`.
     Combine,
 }
 
 impl Method {
     /// Every method, in the order of the lessons.
-    pub const ALL: [Method; 10] = [
+    pub const ALL: [Method; 13] = [
         Self::IntersectSphere,
         Self::SphereNormal,
+        Self::SpawnOrigin,
         Self::IntersectPolygon,
         Self::Ambient,
         Self::LightIntensity,
         Self::ShootsShadowRay,
         Self::ShadowRay,
+        Self::ShadowFilter,
         Self::Reflect,
         Self::Refract,
+        Self::Weights,
         Self::Combine,
     ];
 
-    /// The method's name in the trait and in case files.
+    /// The method's name in its unit's trait and in case files.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Self::IntersectSphere => "intersect_sphere",
             Self::SphereNormal => "sphere_normal",
+            Self::SpawnOrigin => "spawn_origin",
             Self::IntersectPolygon => "intersect_polygon",
             Self::Ambient => "ambient",
             Self::LightIntensity => "light_intensity",
             Self::ShootsShadowRay => "shoots_shadow_ray",
             Self::ShadowRay => "shadow_ray",
+            Self::ShadowFilter => "shadow_filter",
             Self::Reflect => "reflect",
             Self::Refract => "refract",
+            Self::Weights => "weights",
             Self::Combine => "combine",
+        }
+    }
+
+    /// The trait of the stage's unit that the method belongs to.
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::IntersectSphere | Self::SphereNormal => "SphereIntersection",
+            Self::SpawnOrigin => "Spawning",
+            Self::IntersectPolygon => "PolygonIntersection",
+            Self::Ambient | Self::LightIntensity => "Shading",
+            Self::ShootsShadowRay | Self::ShadowRay | Self::ShadowFilter => "Shadows",
+            Self::Reflect => "Reflection",
+            Self::Refract => "Refraction",
+            Self::Weights | Self::Combine => "Recursion",
         }
     }
 
@@ -105,7 +132,9 @@ impl Method {
             Self::Ambient => &["shading.ambient"],
             Self::LightIntensity => &["shading.diffuse", "shading.highlight", "shading.light"],
             Self::ShootsShadowRay => &["shadow.facing"],
-            Self::ShadowRay => &["light.direction", "shadow.transmittance"],
+            Self::SpawnOrigin => &["ray.spawn"],
+            Self::ShadowRay => &["light.direction"],
+            Self::ShadowFilter => &["shadow.transmittance"],
             Self::Reflect => &["reflection.direction"],
             Self::Refract => &[
                 "refraction.indices",
@@ -113,6 +142,7 @@ impl Method {
                 "refraction.radicand",
                 "refraction.direction",
             ],
+            Self::Weights => &["recursion.weight"],
             Self::Combine => &["recursion.sum"],
         }
     }
@@ -160,27 +190,47 @@ impl Assignment {
     #[must_use]
     pub fn title(self) -> &'static str {
         match self {
-            Self::Sphere => "ray-sphere intersection and the sphere's normal",
+            Self::Sphere => {
+                "ray-sphere intersection, the sphere's normal, and where a secondary ray starts"
+            }
             Self::Polygon => "ray-polygon intersection",
             Self::Shading => "the local intensity: ambient and each light's term",
-            Self::Shadows => "shadow rays: whether to shoot one, and where it goes",
+            Self::Shadows => {
+                "shadow rays: whether to shoot one, where it goes, and how a transparent blocker \
+                 filters the light"
+            }
             Self::Reflection => "the mirror direction",
-            Self::Refraction => "the refracted direction, and total internal reflection",
-            Self::Recursion => "what a ray brings back: color = Il + Ks·Is + Kt·It",
+            Self::Refraction => {
+                "Snell's law: the normal turned to face the ray, the refracted direction, and \
+                 total internal reflection"
+            }
+            Self::Recursion => {
+                "the recursion: the weights of the child rays, and color = Il + Ks·Is + Kt·It"
+            }
         }
     }
 
-    /// The methods of [`crate::stages::kernels::Kernels`] the student writes.
+    /// The methods the student writes: every method of the assignment's unit (the sphere's
+    /// test comes with where a secondary ray starts, since the two together decide whether a
+    /// ray meets its own surface again).
     #[must_use]
     pub fn methods(self) -> &'static [Method] {
         match self {
-            Self::Sphere => &[Method::IntersectSphere, Method::SphereNormal],
+            Self::Sphere => &[
+                Method::IntersectSphere,
+                Method::SphereNormal,
+                Method::SpawnOrigin,
+            ],
             Self::Polygon => &[Method::IntersectPolygon],
             Self::Shading => &[Method::Ambient, Method::LightIntensity],
-            Self::Shadows => &[Method::ShootsShadowRay, Method::ShadowRay],
+            Self::Shadows => &[
+                Method::ShootsShadowRay,
+                Method::ShadowRay,
+                Method::ShadowFilter,
+            ],
             Self::Reflection => &[Method::Reflect],
             Self::Refraction => &[Method::Refract],
-            Self::Recursion => &[Method::Combine],
+            Self::Recursion => &[Method::Weights, Method::Combine],
         }
     }
 
@@ -236,6 +286,21 @@ mod tests {
             }
         }
         assert_eq!(Assignment::from_name("spheres"), None);
+    }
+
+    #[test]
+    fn an_assignment_is_whole_units() {
+        for assignment in Assignment::ALL {
+            for method in assignment.methods() {
+                let unit = method.unit();
+                for other in Method::ALL.iter().filter(|m| m.unit() == unit) {
+                    assert!(
+                        assignment.methods().contains(other),
+                        "{assignment} sets {method} of {unit} but not {other}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

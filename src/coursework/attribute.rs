@@ -15,13 +15,15 @@ use crate::record::raytree::{PixelTree, RayNode};
 use crate::record::recorder::Outcome;
 use crate::scene::light::to_light;
 use crate::scene::Scene;
-use crate::stages::kernels::{Kernels, LightAtPoint, Robust};
+use crate::stages::kernels::Robust;
+use crate::stages::refraction::facing;
+use crate::stages::shading::LightAtPoint;
+use crate::stages::{Shadows, Stages};
 use crate::teach::diff::{find, Difference, Quantity, Tolerances};
 
 use super::call::Call;
 use super::compare::{compare, Tolerance, Verdict, Wrong};
 use super::guard::Guarded;
-use crate::stages::intersection::Intersect;
 
 /// What a difference comes from.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,12 +47,12 @@ pub fn surface_of(scene: &Scene, node: &RayNode) -> Option<SurfacePoint> {
         direction: node.direction?,
     };
     let shape = &scene.objects.get(hit.object_index)?.shape;
-    let shape_hit = Robust.intersect(&shape, &ray, f64::INFINITY)?;
-    Some(Robust.surface_point(&shape, &ray, &shape_hit))
+    let shape_hit = Robust.intersect(shape, &ray, f64::INFINITY)?;
+    Some(Robust.surface_point(shape, &ray, &shape_hit))
 }
 
 /// Calls `call` with both stages; the blame if they answer differently.
-fn judge<K: Kernels>(call: Call, student: &K, tolerance: &Tolerance) -> Option<Blame> {
+fn judge<K: Stages>(call: Call, student: &K, tolerance: &Tolerance) -> Option<Blame> {
     let reference = call.run(&Robust);
     let yours = call.run(student);
     match compare(&call, &yours, &reference, false, tolerance) {
@@ -62,7 +64,7 @@ fn judge<K: Kernels>(call: Call, student: &K, tolerance: &Tolerance) -> Option<B
 
 /// The closest-hit search of the ray of `node`, object by object, as the object list runs
 /// it: the first object the two stages answer differently for.
-fn search<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
+fn search<K: Stages>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
     let Some(direction) = node.direction else {
         return Blame::Unexplained;
     };
@@ -107,10 +109,10 @@ fn search<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &To
 /// True when the student's stages (behind the guard) and the reference's find the same
 /// hit of `shape`, or both none: `t` within the tree diff's tolerance for `t`,
 /// `k · u · max(1, |t|)`.
-fn same_hit<K: Kernels>(shape: &Shape, ray: &Ray, t_max: f64, student: &K) -> bool {
+fn same_hit<K: Stages>(shape: &Shape, ray: &Ray, t_max: f64, student: &K) -> bool {
     let guard = Guarded::new(student);
-    let yours = guard.intersect(&shape, ray, t_max).map(|h| h.t);
-    let reference = Robust.intersect(&shape, ray, t_max).map(|h| h.t);
+    let yours = guard.intersect(shape, ray, t_max).map(|h| h.t);
+    let reference = Robust.intersect(shape, ray, t_max).map(|h| h.t);
     match (yours, reference) {
         (None, None) => true,
         (Some(a), Some(b)) => {
@@ -121,29 +123,51 @@ fn same_hit<K: Kernels>(shape: &Shape, ray: &Ray, t_max: f64, student: &K) -> bo
     }
 }
 
-/// The shadow search of a shadow ray, object by object: polygons by their intersection
-/// test (spheres' crossings are not an assignment's).
-fn shadow_search<K: Kernels>(
+/// The shadow ray of light `light` from the hit of `parent`, as the reference spawns it.
+fn reference_shadow_ray(scene: &Scene, parent: &RayNode, light: usize) -> Option<(Ray, f64)> {
+    let surface = surface_of(scene, parent)?;
+    let light = &scene.lights[light];
+    let (towards, _) = to_light(surface.point, light)?;
+    Robust.shadow_ray(Robust.spawn(&surface, towards), light)
+}
+
+/// The shadow search of a shadow ray: where it goes and stops, the intersection tests along
+/// the reference's shadow ray (a wrong test), then along the student's own (a ray that
+/// meets the surface it starts on: shadow acne), then the filter of each surface crossed.
+fn shadow_search<K: Stages>(
     scene: &Scene,
     parent: &RayNode,
+    theirs: Option<&RayNode>,
     light: usize,
     student: &K,
     tolerance: &Tolerance,
 ) -> Blame {
-    let Some(surface) = surface_of(scene, parent) else {
+    let Some((ray, t_max)) = reference_shadow_ray(scene, parent, light) else {
         return Blame::Unexplained;
     };
-    let Some((ray, t_max)) = Robust.shadow_ray(&surface, &scene.lights, light) else {
-        return Blame::Unexplained;
+    let position = scene.lights[light].position;
+    let call = Call::ShadowRay {
+        origin: ray.origin,
+        light: position,
     };
+    if let Some(blame) = judge(call, student, tolerance) {
+        return blame;
+    }
+    if let Some(blame) = shadow_tests(scene, &ray, t_max, student, tolerance) {
+        return blame;
+    }
+    if let Some(own) = theirs.and_then(|n| Some(Ray::new(n.origin, n.direction?))) {
+        let reach = (position - own.origin).length() * crate::stages::shadow::SHADOW_REACH;
+        if let Some(blame) = shadow_tests(scene, &own, reach, student, tolerance) {
+            return blame;
+        }
+    }
     for object in &scene.objects {
-        if let Shape::Polygon(polygon @ Polygon { convex: true, .. }) = &object.shape {
-            let call = Call::IntersectPolygon {
-                ray,
-                polygon: polygon.clone(),
-                t_max,
-            };
-            if let Some(blame) = judge(call, student, tolerance) {
+        let mut crossed = false;
+        Robust.crossings(&object.shape, &ray, t_max, |_| crossed = true);
+        if crossed {
+            let kt = scene.materials[object.material].kt;
+            if let Some(blame) = judge(Call::ShadowFilter { kt }, student, tolerance) {
                 return blame;
             }
         }
@@ -151,8 +175,71 @@ fn shadow_search<K: Kernels>(
     Blame::Amplified
 }
 
+/// The student's intersection tests of the spheres and convex polygons along a shadow ray.
+fn shadow_tests<K: Stages>(
+    scene: &Scene,
+    ray: &Ray,
+    t_max: f64,
+    student: &K,
+    tolerance: &Tolerance,
+) -> Option<Blame> {
+    scene.objects.iter().find_map(|object| {
+        let call = match &object.shape {
+            Shape::Sphere(sphere) => Call::IntersectSphere {
+                ray: *ray,
+                sphere: *sphere,
+                t_max,
+            },
+            Shape::Polygon(polygon @ Polygon { convex: true, .. }) => Call::IntersectPolygon {
+                ray: *ray,
+                polygon: polygon.clone(),
+                t_max,
+            },
+            _ => return None,
+        };
+        judge(call, student, tolerance)
+    })
+}
+
+/// Where a secondary ray of `parent`'s hit leaving along `direction` starts.
+fn spawn<K: Stages>(
+    scene: &Scene,
+    parent: &RayNode,
+    direction: Vec3,
+    student: &K,
+    tolerance: &Tolerance,
+) -> Option<Blame> {
+    let surface = surface_of(scene, parent)?;
+    judge(Call::SpawnOrigin { surface, direction }, student, tolerance)
+}
+
+/// A shadow ray that starts or goes elsewhere: where it starts, then where it goes.
+fn shadow_ray<K: Stages>(
+    scene: &Scene,
+    parent: &RayNode,
+    light: usize,
+    student: &K,
+    tolerance: &Tolerance,
+) -> Blame {
+    let (Some(hit), Some((ray, _))) = (&parent.hit, reference_shadow_ray(scene, parent, light))
+    else {
+        return Blame::Unexplained;
+    };
+    let Some((towards, _)) = to_light(hit.point, &scene.lights[light]) else {
+        return Blame::Unexplained;
+    };
+    if let Some(blame) = spawn(scene, parent, towards, student, tolerance) {
+        return blame;
+    }
+    let call = Call::ShadowRay {
+        origin: ray.origin,
+        light: scene.lights[light].position,
+    };
+    judge(call, student, tolerance).unwrap_or(Blame::Amplified)
+}
+
 /// The local intensity of `node`: its ambient term, then each light's.
-fn local<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
+fn local<K: Stages>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
     let (Some(hit), Some(direction)) = (&node.hit, node.direction) else {
         return Blame::Unexplained;
     };
@@ -192,7 +279,7 @@ fn local<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tol
 
 /// The sum `Il + Ks·Is + Kt·It` at `node`, with the weights the tracer used (on total
 /// internal reflection the reflection carries `Ks + Kt`).
-fn sum<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
+fn sum<K: Stages>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
     let (Some(hit), Some(il)) = (&node.hit, node.local) else {
         return Blame::Unexplained;
     };
@@ -224,8 +311,41 @@ fn sum<K: Kernels>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Toler
     judge(call, student, tolerance).unwrap_or(Blame::Amplified)
 }
 
+/// The rays a difference is about: the ray in the reference's tree (or, when only the
+/// student's has it, the student's), its parent in the reference's tree, and the same ray
+/// in the student's tree.
+struct Place<'t> {
+    node: &'t RayNode,
+    parent: Option<&'t RayNode>,
+    theirs: Option<&'t RayNode>,
+}
+
+impl<'t> Place<'t> {
+    fn of(difference: &Difference, reference: &'t PixelTree, yours: &'t PixelTree) -> Option<Self> {
+        let found = match (difference.a_id, difference.b_id) {
+            (Some(id), _) => find(reference, id),
+            (None, Some(id)) => find(yours, id),
+            (None, None) => None,
+        }?;
+        // Everything before the first difference agrees, so the parents have the same id.
+        let parent = found
+            .parent
+            .and_then(|p| find(reference, p.id))
+            .map(|f| f.node);
+        let theirs = difference
+            .b_id
+            .and_then(|id| find(yours, id))
+            .map(|f| f.node);
+        Some(Self {
+            node: found.node,
+            parent,
+            theirs,
+        })
+    }
+}
+
 /// The blame for `difference`, the first between `reference` (tree A) and `yours` (B).
-pub fn attribute<K: Kernels>(
+pub fn attribute<K: Stages>(
     difference: &Difference,
     reference: &PixelTree,
     yours: &PixelTree,
@@ -233,64 +353,74 @@ pub fn attribute<K: Kernels>(
     student: &K,
     tolerance: &Tolerance,
 ) -> Blame {
-    // The ray in the reference's tree, or, when only the student's has it, its parent there.
-    let found = match (difference.a_id, difference.b_id) {
-        (Some(id), _) => find(reference, id),
-        (None, Some(id)) => find(yours, id),
-        (None, None) => None,
-    };
-    let Some(found) = found else {
+    let Some(place) = Place::of(difference, reference, yours) else {
         return Blame::Unexplained;
     };
-    let node = found.node;
-    // Everything before the first difference agrees, so the parents have the same id.
-    let parent = found
-        .parent
-        .and_then(|p| find(reference, p.id))
-        .map(|f| f.node);
-    let parent_inputs = parent.and_then(|p| Some((p, p.direction?, p.hit.as_ref()?.normal)));
-    let theirs = difference
-        .b_id
-        .and_then(|id| find(yours, id))
-        .map(|f| f.node.outcome);
-    let tir = Outcome::TotalInternalReflection;
-    let tir_either = node.outcome == tir || theirs == Some(tir);
-    match (node.kind, difference.quantity) {
-        (RayKind::Shadow, Quantity::Rays) => {
-            let Some((p, _, n)) = parent_inputs else {
-                return Blame::Unexplained;
-            };
-            let (Some(light), Some(hit)) = (node.light, &p.hit) else {
+    match place.node.kind {
+        RayKind::Shadow => {
+            shadow_difference(&place, difference.quantity, scene, student, tolerance)
+        }
+        kind => ray_difference(&place, kind, difference.quantity, scene, student, tolerance),
+    }
+}
+
+/// A difference at a shadow ray: whether it is shot, where it starts and goes, what it
+/// lets through.
+fn shadow_difference<K: Stages>(
+    place: &Place<'_>,
+    quantity: Quantity,
+    scene: &Scene,
+    student: &K,
+    tolerance: &Tolerance,
+) -> Blame {
+    let (Some(parent), Some(light)) = (place.parent, place.node.light) else {
+        return Blame::Unexplained;
+    };
+    match quantity {
+        Quantity::Rays => {
+            let Some(hit) = &parent.hit else {
                 return Blame::Unexplained;
             };
             let Some((l, _)) = to_light(hit.point, &scene.lights[light]) else {
                 return Blame::Unexplained;
             };
-            judge(Call::ShootsShadowRay { n, l }, student, tolerance).unwrap_or(Blame::Amplified)
-        }
-        (RayKind::Shadow, Quantity::Origin | Quantity::Direction) => {
-            let (Some(p), Some(light)) = (parent, node.light) else {
-                return Blame::Unexplained;
-            };
-            let Some(surface) = surface_of(scene, p) else {
-                return Blame::Unexplained;
-            };
-            let call = Call::ShadowRay {
-                surface,
-                lights: scene.lights.clone(),
-                j: light,
-            };
+            let call = Call::ShootsShadowRay { n: hit.normal, l };
             judge(call, student, tolerance).unwrap_or(Blame::Amplified)
         }
-        (
-            RayKind::Shadow,
-            Quantity::Outcome | Quantity::Transmittance | Quantity::Blocker | Quantity::Color,
-        ) => match (parent, node.light) {
-            (Some(p), Some(light)) => shadow_search(scene, p, light, student, tolerance),
-            _ => Blame::Unexplained,
-        },
+        Quantity::Origin | Quantity::Direction => {
+            shadow_ray(scene, parent, light, student, tolerance)
+        }
+        Quantity::Outcome | Quantity::Transmittance | Quantity::Blocker | Quantity::Color => {
+            shadow_search(scene, parent, place.theirs, light, student, tolerance)
+        }
+        _ => Blame::Unexplained,
+    }
+}
+
+/// A difference at a viewing, reflection or refraction ray.
+fn ray_difference<K: Stages>(
+    place: &Place<'_>,
+    kind: RayKind,
+    quantity: Quantity,
+    scene: &Scene,
+    student: &K,
+    tolerance: &Tolerance,
+) -> Blame {
+    let (node, parent) = (place.node, place.parent);
+    let tir = Outcome::TotalInternalReflection;
+    let tir_either = node.outcome == tir || place.theirs.map(|n| n.outcome) == Some(tir);
+    match (kind, quantity) {
+        (RayKind::Reflection | RayKind::Refraction, Quantity::Origin) => {
+            match (parent, node.direction) {
+                (Some(p), Some(d)) => {
+                    spawn(scene, p, d, student, tolerance).unwrap_or(Blame::Amplified)
+                }
+                _ => Blame::Unexplained,
+            }
+        }
         (RayKind::Reflection, Quantity::Direction) => {
-            let Some((_, d, n)) = parent_inputs else {
+            let Some((d, n)) = parent.and_then(|p| Some((p.direction?, p.hit.as_ref()?.normal)))
+            else {
                 return Blame::Unexplained;
             };
             judge(Call::Reflect { d, n }, student, tolerance).unwrap_or(Blame::Amplified)
@@ -302,23 +432,7 @@ pub fn attribute<K: Kernels>(
         (_, Quantity::Outcome | Quantity::Object | Quantity::T | Quantity::Point) => {
             search(scene, node, student, tolerance)
         }
-        (_, Quantity::Normal | Quantity::Inside) => {
-            let Some(hit) = &node.hit else {
-                return Blame::Unexplained;
-            };
-            match &scene.objects[hit.object_index].shape {
-                Shape::Sphere(sphere) => judge(
-                    Call::SphereNormal {
-                        sphere: *sphere,
-                        p: hit.point,
-                    },
-                    student,
-                    tolerance,
-                )
-                .unwrap_or(Blame::Amplified),
-                _ => search(scene, node, student, tolerance),
-            }
-        }
+        (_, Quantity::Normal | Quantity::Inside) => normal(scene, node, student, tolerance),
         (_, Quantity::Local) => local(scene, node, student, tolerance),
         (_, Quantity::Color | Quantity::Contribution) if node.hit.is_some() => {
             match local(scene, node, student, tolerance) {
@@ -326,13 +440,74 @@ pub fn attribute<K: Kernels>(
                 other => other,
             }
         }
-        (_, Quantity::Weight) => refraction_of_parent(parent, student, tolerance),
+        (_, Quantity::Weight) => weight(scene, parent, student, tolerance),
         _ => Blame::Unexplained,
     }
 }
 
+/// The normal at `node`'s hit: the sphere's normal, or the search that found the hit.
+fn normal<K: Stages>(scene: &Scene, node: &RayNode, student: &K, tolerance: &Tolerance) -> Blame {
+    let Some(hit) = &node.hit else {
+        return Blame::Unexplained;
+    };
+    match &scene.objects[hit.object_index].shape {
+        Shape::Sphere(sphere) => judge(
+            Call::SphereNormal {
+                sphere: *sphere,
+                p: hit.point,
+            },
+            student,
+            tolerance,
+        )
+        .unwrap_or(Blame::Amplified),
+        _ => search(scene, node, student, tolerance),
+    }
+}
+
+/// A child's weight: the recursion's weights at the parent (again with `Ks + Kt` on total
+/// internal reflection), then whether the parent's refraction was a total internal
+/// reflection.
+fn weight<K: Stages>(
+    scene: &Scene,
+    parent: Option<&RayNode>,
+    student: &K,
+    tolerance: &Tolerance,
+) -> Blame {
+    let Some(p) = parent else {
+        return Blame::Unexplained;
+    };
+    let Some(hit) = &p.hit else {
+        return Blame::Unexplained;
+    };
+    let material = scene.material_of(hit.object_index);
+    let (ks, kt) = (material.ks, material.kt);
+    let call = Call::Weights {
+        weight: p.weight,
+        ks,
+        kt,
+    };
+    if let Some(blame) = judge(call, student, tolerance) {
+        return blame;
+    }
+    let tir = p
+        .children
+        .iter()
+        .any(|c| c.kind == RayKind::Refraction && c.outcome == Outcome::TotalInternalReflection);
+    if tir {
+        let call = Call::Weights {
+            weight: p.weight,
+            ks: ks + kt,
+            kt: 0.0,
+        };
+        if let Some(blame) = judge(call, student, tolerance) {
+            return blame;
+        }
+    }
+    refraction_of_parent(parent, student, tolerance)
+}
+
 /// The refraction ray `node` of `parent`: Snell's law at the boundary.
-fn refraction<K: Kernels>(
+fn refraction<K: Stages>(
     parent: Option<&RayNode>,
     node: &RayNode,
     student: &K,
@@ -344,9 +519,11 @@ fn refraction<K: Kernels>(
     let (Some(d), Some(hit)) = (p.direction, &p.hit) else {
         return Blame::Unexplained;
     };
+    // The unit is given the normal on the outside of the surface.
+    let n = if hit.inside { -hit.normal } else { hit.normal };
     let call = Call::Refract {
         d,
-        n: hit.normal,
+        n,
         eta_i: snell.eta_i,
         eta_t: snell.eta_t,
     };
@@ -355,7 +532,7 @@ fn refraction<K: Kernels>(
 
 /// A reflection's weight changes when its sibling's refraction is (or is not) a total
 /// internal reflection: the parent's refraction decides it.
-fn refraction_of_parent<K: Kernels>(
+fn refraction_of_parent<K: Stages>(
     parent: Option<&RayNode>,
     student: &K,
     tolerance: &Tolerance,
@@ -392,19 +569,15 @@ pub fn ray_of_call<'t>(tree: &'t PixelTree, call: &Call) -> Option<&'t RayNode> 
             .nodes()
             .find(|n| n.hit.as_ref().is_some_and(|h| close(h.point, *p))),
         Call::Reflect { d, n } => child_of(*d, *n, RayKind::Reflection),
-        Call::Refract { d, n, .. } => child_of(*d, *n, RayKind::Refraction),
-        Call::ShadowRay { surface, j, .. } => tree
+        Call::Refract { d, n, .. } => child_of(*d, facing(*d, *n), RayKind::Refraction),
+        Call::ShadowRay { origin, .. } => tree
             .nodes()
-            .find(|n| {
-                n.hit
-                    .as_ref()
-                    .is_some_and(|h| close(h.point, surface.point))
-            })
-            .and_then(|p| {
-                p.children
-                    .iter()
-                    .find(|c| c.kind == RayKind::Shadow && c.light == Some(*j))
-            }),
+            .find(|n| n.kind == RayKind::Shadow && close(n.origin, *origin)),
+        Call::SpawnOrigin { surface, .. } => tree.nodes().find(|n| {
+            n.hit
+                .as_ref()
+                .is_some_and(|h| close(h.point, surface.point))
+        }),
         _ => None,
     }
 }
@@ -419,7 +592,18 @@ mod tests {
 
     /// A cylinder test that finds the reference's hit a little too far.
     struct FarCylinder;
-    impl Kernels for FarCylinder {
+    crate::reference_stages!(
+        FarCylinder: Viewing,
+        SphereIntersection,
+        PolygonIntersection,
+        Spawning,
+        Shading,
+        Shadows,
+        Reflection,
+        Refraction,
+        Recursion
+    );
+    impl crate::stages::ShapeIntersection for FarCylinder {
         fn intersect_cylinder(&self, ray: &Ray, cylinder: &Cylinder, t_max: f64) -> Option<f64> {
             Robust
                 .intersect_cylinder(ray, cylinder, t_max)
@@ -462,7 +646,7 @@ mod tests {
         assert!(diff_trees(&reference, &reference, &Tolerances::default()).is_same());
     }
 
-    fn trace<K: Kernels>(tracer: &Tracer<'_>, kernels: &K, x: u32, y: u32) -> PixelTree {
+    fn trace<K: Stages>(tracer: &Tracer<'_>, kernels: &K, x: u32, y: u32) -> PixelTree {
         let mut recorder = crate::record::raytree::TreeRecorder::new(tracer.scene);
         tracer.trace_pixel_with(kernels, &ObjectList, x, y, &mut recorder);
         recorder.trees.remove(0)

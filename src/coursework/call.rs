@@ -1,4 +1,4 @@
-//! One call of a [`Kernels`] method with its inputs ([`Call`]), and what it returned
+//! One call of a stage's method with its inputs ([`Call`]), and what it returned
 //! ([`Answer`]): what a unit case asks, what the grader re-asks at a ray whose quantity
 //! differs, and how both are read from and written to case files.
 
@@ -12,12 +12,14 @@ use crate::geometry::SurfacePoint;
 use crate::ground::math::{Color, Vec3};
 use crate::ground::ray::Ray;
 use crate::scene::light::PointLight;
-use crate::stages::kernels::{Kernels, LightAtPoint};
+use crate::stages::Stages;
+
+use crate::stages::shading::LightAtPoint;
 use crate::teach::explain::vec3;
 
 use super::assignment::Method;
 
-/// A method of [`Kernels`] with the inputs to call it with.
+/// A method of a stage's unit with the inputs to call it with.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Call {
     /// `intersect_sphere(ray, sphere, t_max)`.
@@ -35,6 +37,13 @@ pub enum Call {
         sphere: Sphere,
         /// A point on its surface.
         p: Vec3,
+    },
+    /// `spawn_origin(surface, direction)`.
+    SpawnOrigin {
+        /// The hit point, its error bound and its outward normal.
+        surface: SurfacePoint,
+        /// The direction the new ray leaves in.
+        direction: Vec3,
     },
     /// `intersect_polygon(ray, polygon, t_max)`.
     IntersectPolygon {
@@ -63,14 +72,17 @@ pub enum Call {
         /// `L`.
         l: Vec3,
     },
-    /// `shadow_ray(surface, lights, j)`.
+    /// `shadow_ray(origin, light)`.
     ShadowRay {
-        /// The hit point, its error bound and its outward normal.
-        surface: SurfacePoint,
-        /// The scene's lights.
-        lights: Vec<PointLight>,
-        /// The light the shadow ray goes to.
-        j: usize,
+        /// Where the shadow ray starts.
+        origin: Vec3,
+        /// The light's position.
+        light: Vec3,
+    },
+    /// `shadow_filter(kt)`.
+    ShadowFilter {
+        /// `Kt` of the surface crossed.
+        kt: f64,
     },
     /// `reflect(d, n)`.
     Reflect {
@@ -83,12 +95,21 @@ pub enum Call {
     Refract {
         /// `d`.
         d: Vec3,
-        /// `n`, facing the incoming ray.
+        /// `n`, on the outside of the surface (the ray may meet it from either side).
         n: Vec3,
         /// `ηi`.
         eta_i: f64,
         /// `ηt`.
         eta_t: f64,
+    },
+    /// `weights(weight, ks, kt)`.
+    Weights {
+        /// The weight of the ray that hit.
+        weight: f64,
+        /// `Ks`.
+        ks: f64,
+        /// `Kt`.
+        kt: f64,
     },
     /// `combine(il, ks, is, kt, it)`.
     Combine {
@@ -120,6 +141,12 @@ pub enum Answer {
     Flag(bool),
     /// A shadow ray and where it stops, or `None`.
     ShadowRay(Option<(Ray, f64)>),
+    /// A point (where a ray starts).
+    Point(Vec3),
+    /// A number (a share of light).
+    Number(f64),
+    /// The weights of the reflection and the refraction ray.
+    Weights(f64, f64),
 }
 
 impl Call {
@@ -129,24 +156,30 @@ impl Call {
         match self {
             Self::IntersectSphere { .. } => Method::IntersectSphere,
             Self::SphereNormal { .. } => Method::SphereNormal,
+            Self::SpawnOrigin { .. } => Method::SpawnOrigin,
             Self::IntersectPolygon { .. } => Method::IntersectPolygon,
             Self::Ambient { .. } => Method::Ambient,
             Self::LightIntensity(_) => Method::LightIntensity,
             Self::ShootsShadowRay { .. } => Method::ShootsShadowRay,
             Self::ShadowRay { .. } => Method::ShadowRay,
+            Self::ShadowFilter { .. } => Method::ShadowFilter,
             Self::Reflect { .. } => Method::Reflect,
             Self::Refract { .. } => Method::Refract,
+            Self::Weights { .. } => Method::Weights,
             Self::Combine { .. } => Method::Combine,
         }
     }
 
     /// Calls the method of `kernels` with these inputs.
-    pub fn run<K: Kernels>(&self, kernels: &K) -> Answer {
+    pub fn run<K: Stages>(&self, kernels: &K) -> Answer {
         match self {
             Self::IntersectSphere { ray, sphere, t_max } => {
                 Answer::Hit(kernels.intersect_sphere(ray, sphere, *t_max))
             }
             Self::SphereNormal { sphere, p } => Answer::Vector(kernels.sphere_normal(sphere, *p)),
+            Self::SpawnOrigin { surface, direction } => {
+                Answer::Point(kernels.spawn_origin(surface, *direction))
+            }
             Self::IntersectPolygon {
                 ray,
                 polygon,
@@ -155,12 +188,21 @@ impl Call {
             Self::Ambient { ia, kd, color } => Answer::Color(kernels.ambient(*ia, *kd, *color)),
             Self::LightIntensity(at) => Answer::Color(kernels.light_intensity(at)),
             Self::ShootsShadowRay { n, l } => Answer::Flag(kernels.shoots_shadow_ray(*n, *l)),
-            Self::ShadowRay { surface, lights, j } => {
-                Answer::ShadowRay(kernels.shadow_ray(surface, lights, *j))
-            }
+            Self::ShadowRay { origin, light } => Answer::ShadowRay(kernels.shadow_ray(
+                *origin,
+                &PointLight {
+                    position: *light,
+                    color: Color::ONE,
+                },
+            )),
+            Self::ShadowFilter { kt } => Answer::Number(kernels.shadow_filter(*kt)),
             Self::Reflect { d, n } => Answer::Vector(kernels.reflect(*d, *n)),
             Self::Refract { d, n, eta_i, eta_t } => {
                 Answer::Direction(kernels.refract(*d, *n, *eta_i, *eta_t))
+            }
+            Self::Weights { weight, ks, kt } => {
+                let (ws, wt) = kernels.weights(*weight, *ks, *kt);
+                Answer::Weights(ws, wt)
             }
             Self::Combine { il, ks, is, kt, it } => {
                 Answer::Color(kernels.combine(*il, *ks, *is, *kt, *it))
@@ -211,21 +253,14 @@ impl Call {
                 ("Sj·Ij", v(at.reaching)),
             ],
             Self::ShootsShadowRay { n: normal, l } => vec![("n", v(*normal)), ("L", v(*l))],
-            Self::ShadowRay { surface, lights, j } => {
-                let mut inputs = vec![
-                    ("p", v(surface.point)),
-                    ("p's rounding error", v(surface.error)),
-                    ("outward normal", v(surface.outward_normal)),
-                ];
-                let positions: Vec<String> = lights
-                    .iter()
-                    .enumerate()
-                    .map(|(i, l)| format!("{i}: {}", v(l.position)))
-                    .collect();
-                inputs.push(("lights", positions.join(", ")));
-                inputs.push(("j", j.to_string()));
-                inputs
-            }
+            Self::SpawnOrigin { surface, direction } => vec![
+                ("p", v(surface.point)),
+                ("p's rounding error", v(surface.error)),
+                ("outward normal", v(surface.outward_normal)),
+                ("direction", v(*direction)),
+            ],
+            Self::ShadowRay { origin, light } => vec![("origin", v(*origin)), ("light", v(*light))],
+            Self::ShadowFilter { kt } => vec![("Kt", n(*kt))],
             Self::Reflect { d, n: normal } => vec![("d", v(*d)), ("n", v(*normal))],
             Self::Refract {
                 d,
@@ -238,6 +273,9 @@ impl Call {
                 ("ηi", n(*eta_i)),
                 ("ηt", n(*eta_t)),
             ],
+            Self::Weights { weight, ks, kt } => {
+                vec![("weight", n(*weight)), ("Ks", n(*ks)), ("Kt", n(*kt))]
+            }
             Self::Combine { il, ks, is, kt, it } => vec![
                 ("Il", v(*il)),
                 ("Ks", n(*ks)),
@@ -312,6 +350,14 @@ impl Call {
                 },
                 p: vector("p")?,
             },
+            Method::SpawnOrigin => Self::SpawnOrigin {
+                surface: SurfacePoint {
+                    point: vector("p")?,
+                    error: vector("error")?,
+                    outward_normal: vector("normal")?,
+                },
+                direction: vector("direction")?,
+            },
             Method::IntersectPolygon => {
                 let vertices = get("vertices")?
                     .as_array()
@@ -347,33 +393,11 @@ impl Call {
                 n: vector("n")?,
                 l: vector("l")?,
             },
-            Method::ShadowRay => {
-                let lights = get("lights")?
-                    .as_array()
-                    .ok_or("\"lights\" must be a list of points")?
-                    .iter()
-                    .map(|p| {
-                        Ok(PointLight {
-                            position: to_vec3(p, "lights")?,
-                            color: Color::ONE,
-                        })
-                    })
-                    .collect::<Result<Vec<_>, String>>()?;
-                let j = get("j")?
-                    .as_u64()
-                    .and_then(|j| usize::try_from(j).ok())
-                    .filter(|&j| j < lights.len())
-                    .ok_or("\"j\" must be the index of one of the lights")?;
-                Self::ShadowRay {
-                    surface: SurfacePoint {
-                        point: vector("p")?,
-                        error: vector("error")?,
-                        outward_normal: vector("normal")?,
-                    },
-                    lights,
-                    j,
-                }
-            }
+            Method::ShadowRay => Self::ShadowRay {
+                origin: vector("origin")?,
+                light: vector("light")?,
+            },
+            Method::ShadowFilter => Self::ShadowFilter { kt: number("kt")? },
             Method::Reflect => Self::Reflect {
                 d: vector("d")?,
                 n: vector("n")?,
@@ -383,6 +407,11 @@ impl Call {
                 n: vector("n")?,
                 eta_i: number("eta_i")?,
                 eta_t: number("eta_t")?,
+            },
+            Method::Weights => Self::Weights {
+                weight: number("weight")?,
+                ks: number("ks")?,
+                kt: number("kt")?,
             },
             Method::Combine => Self::Combine {
                 il: vector("il")?,
@@ -401,6 +430,7 @@ impl Call {
         match method {
             Method::IntersectSphere => &["e", "d", "c", "r", "t_max"],
             Method::SphereNormal => &["c", "r", "p"],
+            Method::SpawnOrigin => &["p", "error", "normal", "direction"],
             Method::IntersectPolygon => &["e", "d", "vertices", "t_max"],
             Method::Ambient => &["ia", "kd", "color"],
             Method::LightIntensity => &[
@@ -414,9 +444,11 @@ impl Call {
                 "reaching",
             ],
             Method::ShootsShadowRay => &["n", "l"],
-            Method::ShadowRay => &["p", "error", "normal", "lights", "j"],
+            Method::ShadowRay => &["origin", "light"],
+            Method::ShadowFilter => &["kt"],
             Method::Reflect => &["d", "n"],
             Method::Refract => &["d", "n", "eta_i", "eta_t"],
+            Method::Weights => &["weight", "ks", "kt"],
             Method::Combine => &["il", "ks", "is", "kt", "it"],
         }
     }
@@ -450,6 +482,9 @@ impl Answer {
             Self::ShadowRay(ray) => ray.map_or(Value::Null, |(ray, t_max)| {
                 json!({"origin": vector_json(ray.origin), "direction": vector_json(ray.direction), "t_max": t_max})
             }),
+            Self::Point(p) => vector_json(p),
+            Self::Number(x) => json!(x),
+            Self::Weights(ws, wt) => json!([ws, wt]),
         }
     }
 
@@ -470,6 +505,17 @@ impl Answer {
                 )
             }),
             Method::SphereNormal | Method::Reflect => Self::Vector(vector(value)?),
+            Method::SpawnOrigin => Self::Point(vector(value)?),
+            Method::ShadowFilter => {
+                Self::Number(value.as_f64().ok_or("\"expect\" must be a number")?)
+            }
+            Method::Weights => match value.as_array().map(Vec::as_slice) {
+                Some([ws, wt]) => match (ws.as_f64(), wt.as_f64()) {
+                    (Some(ws), Some(wt)) => Self::Weights(ws, wt),
+                    _ => return Err("\"expect\" must be two numbers [Ws, Wt]".into()),
+                },
+                _ => return Err("\"expect\" must be two numbers [Ws, Wt]".into()),
+            },
             Method::Refract => Self::Direction(if value.is_null() {
                 None
             } else {
@@ -518,6 +564,9 @@ impl Answer {
                 vec3(ray.origin),
                 vec3(ray.direction)
             ),
+            Self::Point(p) => format!("({}, {}, {})", p.x, p.y, p.z),
+            Self::Number(x) => format!("{x}"),
+            Self::Weights(ws, wt) => format!("weight · Ws = {ws}, weight · Wt = {wt}"),
         }
     }
 }

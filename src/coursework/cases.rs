@@ -518,3 +518,56 @@ pub fn case_at(origin: &Origin) -> Result<Case> {
         .nth(origin.index)
         .ok_or_else(|| Error::Usage(format!("{}: no case {}", origin.file, origin.index)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coursework::hints;
+    use crate::stages::kernels::Robust;
+
+    /// Every unit input of the built-in cases.
+    fn calls() -> Vec<Call> {
+        let mut calls = Vec::new();
+        for assignment in Assignment::ALL {
+            for case in builtin_cases(assignment).unwrap() {
+                if let CaseKind::Unit(inputs) = &case.kind {
+                    calls.extend(inputs.iter().map(|i| i.call.clone()));
+                }
+            }
+        }
+        calls
+    }
+
+    /// Every hint that predicts a mistake's answer is named, on some built-in input, for
+    /// the answer that mistake gives there: the cases tell every common mistake from the
+    /// right answer and from every other.
+    #[test]
+    fn each_predicting_hint_names_its_own_mistake_on_some_input() {
+        let calls = calls();
+        for rule in hints::RULES.iter().filter(|r| r.is_prediction()) {
+            let mut named = Vec::new();
+            let mut predicts = false;
+            for call in calls.iter().filter(|c| c.method() == rule.method) {
+                let Some((predicted, _)) = rule.prediction(call) else {
+                    continue;
+                };
+                predicts = true;
+                let reference = call.run(&Robust);
+                if hints::apart(&predicted, &reference) > hints::closeness(&reference) {
+                    named.push(hints::named_hint(call, &predicted, &reference).map(|(n, _)| n));
+                }
+            }
+            assert!(
+                predicts,
+                "{} of {}: no built-in input where it predicts an answer",
+                rule.name, rule.method
+            );
+            assert!(
+                named.contains(&Some(rule.name)),
+                "{} of {}: named {named:?}",
+                rule.name,
+                rule.method
+            );
+        }
+    }
+}

@@ -13,7 +13,9 @@ use crate::record::raytree::{PixelTree, TreeRecorder};
 use crate::record::recorder::NoRecorder;
 use crate::scene::{self, LoadOptions, Scene};
 use crate::search::ObjectList;
-use crate::stages::kernels::{Kernels, Robust};
+use crate::stages::kernels::Robust;
+
+use crate::stages::Stages;
 use crate::teach::diff::{diff_trees, to_text as diff_text, Tolerances};
 use crate::teach::explain::{explain, to_text as explain_text, Stage};
 use crate::tracer::render::Image;
@@ -75,7 +77,7 @@ impl SceneChoice {
 }
 
 /// Prints the guard's first broken promise, if any, as a warning.
-fn warn_violation<K: Kernels>(guard: &Guarded<'_, K>) {
+fn warn_violation<K: Stages>(guard: &Guarded<'_, K>) {
     if let Some(v) = guard.violation() {
         let at = v
             .pixel
@@ -88,7 +90,7 @@ fn warn_violation<K: Kernels>(guard: &Guarded<'_, K>) {
 }
 
 /// Renders `scene` through `kernels`, rows in parallel.
-fn render_image<K: Kernels>(scene: &Scene, kernels: &K) -> Image {
+fn render_image<K: Stages>(scene: &Scene, kernels: &K) -> Image {
     let tracer = Tracer::new(scene);
     let (width, height) = (scene.camera.width, scene.camera.height);
     let rows: Vec<Vec<Color>> = (0..height)
@@ -110,7 +112,7 @@ fn render_image<K: Kernels>(scene: &Scene, kernels: &K) -> Image {
 ///
 /// # Errors
 /// A scene that does not load, an output that cannot be written.
-pub fn render<K: Kernels>(
+pub fn render<K: Stages>(
     assignment: Assignment,
     student: &K,
     choice: &SceneChoice,
@@ -141,7 +143,7 @@ pub fn render<K: Kernels>(
     Ok(())
 }
 
-fn tree_of<K: Kernels>(scene: &Scene, kernels: &K, (x, y): (u32, u32)) -> PixelTree {
+fn tree_of<K: Stages>(scene: &Scene, kernels: &K, (x, y): (u32, u32)) -> PixelTree {
     let mut recorder = TreeRecorder::new(scene);
     Tracer::new(scene).trace_pixel_with(kernels, &ObjectList, x, y, &mut recorder);
     recorder.trees.remove(0)
@@ -152,7 +154,7 @@ fn tree_of<K: Kernels>(scene: &Scene, kernels: &K, (x, y): (u32, u32)) -> PixelT
 ///
 /// # Errors
 /// A scene that does not load, a pixel outside the image, a JSON file that cannot be written.
-pub fn trace<K: Kernels>(
+pub fn trace<K: Stages>(
     assignment: Assignment,
     student: &K,
     choice: &SceneChoice,
@@ -186,7 +188,7 @@ pub fn trace<K: Kernels>(
 ///
 /// # Errors
 /// A scene that does not load, a pixel outside the image.
-pub fn explain_pixel<K: Kernels>(
+pub fn explain_pixel<K: Stages>(
     assignment: Assignment,
     student: &K,
     choice: &SceneChoice,
@@ -276,7 +278,7 @@ pub fn cases_for(assignment: Assignment, options: &CheckOptions) -> Result<CaseS
 ///
 /// # Errors
 /// A case file that does not read; [`Error::Usage`] when no case is left to run.
-pub fn check<K: Kernels>(
+pub fn check<K: Stages>(
     assignment: Assignment,
     student: &K,
     options: &CheckOptions,

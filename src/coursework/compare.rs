@@ -10,19 +10,22 @@
 //!   local (ambient)            max(1, |Ia|·Kd·|Cd|)
 //!   local (a light's term)     max(1, |Sj·Ij|) · (Kd·|Cd| + Ksp·max(1, α))
 //!   color (combine)            max(1, |Il| + Ks·|Is| + Kt·|It|)
+//!   weight (weights), share (shadow_filter)   max(1, |answer|)
 //! ```
 //! Yes/no answers have a band where rounding decides them (a tangent ray, a ray through an
 //! edge, the critical angle within an ulp): a case marks such inputs `either`, and then both
-//! answers are right as long as the one given is a valid number. A shadow ray is judged by
-//! what it must do rather than by its digits: start off the surface, on the light's side, by
-//! at least the hit point's rounding error and at most 10⁻³ of the scene's scale; point at
-//! light `j`; stop within 10⁻³ of its length before the light. Shooting a shadow ray that
-//! the lecture says is not needed (`N · L ≤ 0`) changes no colour: it is a note, not a
-//! mistake.
+//! answers are right as long as the one given is a valid number. Where a secondary ray
+//! starts is judged by what it must do rather than by its digits: on the surface or off it
+//! on the side the ray leaves on, and at most 10⁻³ of the scene's scale away (a start on
+//! the surface is right with a test that rejects roots within rounding error of 0; the
+//! scene cases tell whether the two together give shadow acne). A shadow ray must start
+//! where it is given, point at its light and stop within 10⁻³ of its length before it.
+//! Shooting a shadow ray that the lecture says is not needed (`N · L ≤ 0`) changes no
+//! colour: it is a note, not a mistake.
 
 use serde::{Deserialize, Serialize};
 
-use crate::ground::math::{is_finite3, UNIT_ROUNDOFF};
+use crate::ground::math::{is_finite3, Vec3, UNIT_ROUNDOFF};
 use crate::ground::ray::Ray;
 
 use super::call::{Answer, Call};
@@ -43,6 +46,8 @@ pub struct Tolerance {
     pub local: f64,
     /// A ray's colour.
     pub color: f64,
+    /// A child ray's weight, and the share of light a surface lets through.
+    pub weight: f64,
 }
 
 impl Default for Tolerance {
@@ -55,6 +60,7 @@ impl Default for Tolerance {
             direction: 64.0,
             local: 1024.0,
             color: 64.0,
+            weight: 64.0,
         }
     }
 }
@@ -115,6 +121,7 @@ fn scale(call: &Call) -> f64 {
         Call::Combine { il, ks, is, kt, it } => {
             1f64.max(largest(*il) + ks.abs() * largest(*is) + kt.abs() * largest(*it))
         }
+        Call::Weights { weight, ks, kt } => 1f64.max(weight.abs() * (ks.abs() + kt.abs())),
         _ => 1.0,
     }
 }
@@ -126,13 +133,14 @@ impl Tolerance {
             "normal" => self.normal,
             "local" => self.local,
             "color" => self.color,
+            "weight" | "transmittance" => self.weight,
             _ => self.direction,
         }
     }
 }
 
-/// The quantity a call's answer is: `t`, `normal`, `local`, `color`, `shadow ray` or
-/// `direction`.
+/// The quantity a call's answer is: `t`, `normal`, `origin`, `local`, `color`, `shadow
+/// ray`, `transmittance`, `weight` or `direction`.
 #[must_use]
 pub fn quantity_of(call: &Call) -> &'static str {
     match call {
@@ -141,6 +149,9 @@ pub fn quantity_of(call: &Call) -> &'static str {
         Call::Ambient { .. } | Call::LightIntensity(_) => "local",
         Call::Combine { .. } => "color",
         Call::ShootsShadowRay { .. } => "shadow ray",
+        Call::SpawnOrigin { .. } => "origin",
+        Call::ShadowFilter { .. } => "transmittance",
+        Call::Weights { .. } => "weight",
         _ => "direction",
     }
 }
@@ -220,11 +231,25 @@ pub fn compare(
             _ => wrong(quantity, String::new()),
         },
         (Answer::ShadowRay(a), Answer::ShadowRay(b)) => shadow_ray(call, a, b, tolerance, &wrong),
+        (Answer::Point(origin), Answer::Point(_)) => spawn_origin(call, *origin, &wrong),
+        (Answer::Number(a), Answer::Number(b)) => match within((a - b).abs()) {
+            None if a.is_finite() => Verdict::Right,
+            None => wrong(quantity, String::new()),
+            Some(detail) => wrong(quantity, detail),
+        },
+        (Answer::Weights(a, b), Answer::Weights(c, d)) => {
+            match within((a - c).abs().max((b - d).abs())) {
+                None if a.is_finite() && b.is_finite() => Verdict::Right,
+                None => wrong(quantity, String::new()),
+                Some(detail) => wrong(quantity, detail),
+            }
+        }
         _ => wrong(quantity, "the answer is of another kind".to_string()),
     }
 }
 
-/// A shadow ray judged by what it must do (module documentation).
+/// A shadow ray judged by what it must do (module documentation): start where it is
+/// given, point at its light, stop just before it.
 fn shadow_ray(
     call: &Call,
     yours: &Option<(Ray, f64)>,
@@ -232,40 +257,33 @@ fn shadow_ray(
     tolerance: &Tolerance,
     wrong: &dyn Fn(&str, String) -> Verdict,
 ) -> Verdict {
-    let Call::ShadowRay { surface, lights, j } = call else {
+    let Call::ShadowRay { origin, light } = call else {
         return wrong("shadow ray", String::new());
     };
-    let ((ray, t_max), (expected, _)) = match (yours, reference) {
+    let (ray, t_max) = match (yours, reference) {
         (None, None) => return Verdict::Right,
-        (Some(a), Some(b)) => (a, b),
+        (Some(a), Some(_)) => a,
         _ => return wrong("shadow ray", String::new()),
     };
-    let light = lights[*j].position;
-    let towards = (light - ray.origin).normalize();
+    if ray.origin != *origin {
+        return wrong(
+            "origin",
+            format!(
+                "the shadow ray starts {:.3e} from the origin it is given",
+                (ray.origin - *origin).length()
+            ),
+        );
+    }
+    let towards = (*light - *origin).normalize();
     let bound = tolerance.direction * UNIT_ROUNDOFF;
     let d = distance(ray.direction, towards);
     if d > bound {
         return wrong(
             "direction",
-            format!("|Δ| = {d:.3e} from normalize(light {j} − origin), tolerance {bound:.3e}"),
+            format!("|Δ| = {d:.3e} from normalize(light − origin), tolerance {bound:.3e}"),
         );
     }
-    let p = surface.point;
-    let n = surface.outward_normal;
-    let side = expected.direction.dot(n).signum();
-    let needed = n.abs().dot(surface.error);
-    let off = (ray.origin - p).dot(n) * side;
-    let far = 1e-3 * 1f64.max(largest(p));
-    if !is_finite3(ray.origin) || off < 0.5 * needed || largest(ray.origin - p) > far {
-        return wrong(
-            "origin",
-            format!(
-                "the origin is {off:.3e} off the surface on the light's side; it must be at least \
-                 the hit point's rounding error ({needed:.3e}) and at most {far:.1e} away"
-            ),
-        );
-    }
-    let length = (light - ray.origin).length();
+    let length = (*light - *origin).length();
     if !(t_max.is_finite()
         && *t_max >= length * (1.0 - 1e-3)
         && *t_max <= length * (1.0 + 4.0 * UNIT_ROUNDOFF))
@@ -278,12 +296,38 @@ fn shadow_ray(
     Verdict::Right
 }
 
+/// Where a secondary ray starts, judged by what it must do (module documentation): on the
+/// surface, or off it on the side the ray leaves on, and near the hit point.
+fn spawn_origin(call: &Call, origin: Vec3, wrong: &dyn Fn(&str, String) -> Verdict) -> Verdict {
+    let Call::SpawnOrigin { surface, direction } = call else {
+        return wrong("origin", String::new());
+    };
+    let (p, n) = (surface.point, surface.outward_normal);
+    let side = direction.dot(n).signum();
+    let needed = n.abs().dot(surface.error);
+    let off = (origin - p).dot(n) * side;
+    let far = 1e-3 * 1f64.max(largest(p));
+    if !is_finite3(origin) || off < -0.5 * needed || largest(origin - p) > far {
+        return wrong(
+            "origin",
+            format!(
+                "the origin is {off:.3e} off the surface on the side the ray leaves on; it must \
+                 be on the surface or past it (p's rounding error is {needed:.3e}) and at most \
+                 {far:.1e} away"
+            ),
+        );
+    }
+    Verdict::Right
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::sphere::Sphere;
-    use crate::ground::math::{Color, Vec3};
-    use crate::stages::kernels::{Kernels, Robust};
+    use crate::ground::math::Vec3;
+    use crate::stages::kernels::Robust;
+
+    use crate::stages::Stages;
 
     fn sphere_call(d: Vec3) -> Call {
         Call::IntersectSphere {
@@ -375,10 +419,8 @@ mod tests {
     }
 
     #[test]
-    fn a_shadow_ray_must_leave_the_surface_and_reach_its_light() {
+    fn a_secondary_ray_starts_on_or_off_the_surface_on_its_side() {
         use crate::geometry::{Shape, ShapeHit};
-        use crate::scene::light::PointLight;
-        use crate::stages::intersection::Intersect;
         let sphere = Shape::Sphere(Sphere {
             center: Vec3::ZERO,
             radius: 1.0,
@@ -387,69 +429,86 @@ mod tests {
             Vec3::new(0.3, 0.2, -5.0),
             Vec3::new(-0.06, -0.04, 1.0).normalize(),
         );
-        let hit = crate::stages::choice::KernelChoice::Robust
-            .intersect(&sphere, &ray, f64::INFINITY)
-            .unwrap();
+        let hit = Robust.intersect(&sphere, &ray, f64::INFINITY).unwrap();
         let surface = Robust.surface_point(&sphere, &ray, &ShapeHit::at(hit.t));
-        let lights = vec![
-            PointLight {
-                position: Vec3::new(-3.0, 4.0, -5.0),
-                color: Color::ONE,
-            },
-            PointLight {
-                position: Vec3::new(3.0, 4.0, -5.0),
-                color: Color::ONE,
-            },
-        ];
-        let call = Call::ShadowRay {
+        let towards = (Vec3::new(3.0, 4.0, -5.0) - surface.point).normalize();
+        let call = Call::SpawnOrigin {
             surface,
-            lights: lights.clone(),
-            j: 1,
+            direction: towards,
         };
+        let judge = |origin: Vec3| {
+            compare(
+                &call,
+                &Answer::Point(origin),
+                &call.run(&Robust),
+                false,
+                &Tolerance::default(),
+            )
+        };
+        let n = surface.outward_normal;
+        let Answer::Point(reference) = call.run(&Robust) else {
+            panic!("spawn_origin answers a point");
+        };
+        assert_eq!(judge(reference), Verdict::Right);
+        // On the surface (with a test that rejects roots near 0), and 10⁻⁶ off it as
+        // textbook code does: both right.
+        assert_eq!(judge(surface.point), Verdict::Right);
+        assert_eq!(judge(surface.point + 1e-6 * n), Verdict::Right);
+        // Behind the surface, or far from it: wrong.
+        for origin in [surface.point - 1e-6 * n, surface.point + 0.1 * n] {
+            let Verdict::Wrong(wrong) = judge(origin) else {
+                panic!("{origin} must be wrong");
+            };
+            assert_eq!(wrong.quantity, "origin");
+        }
+    }
+
+    #[test]
+    fn a_shadow_ray_starts_where_it_is_given_and_stops_at_its_light() {
+        let (origin, light) = (Vec3::new(0.1, 1.0, -0.2), Vec3::new(3.0, 4.0, -5.0));
+        let call = Call::ShadowRay { origin, light };
         let reference = call.run(&Robust);
-        assert_eq!(
-            compare(&call, &reference, &reference, false, &Tolerance::default()),
-            Verdict::Right
-        );
-        // Offset by 10⁻⁶ along the normal, as textbook code does: also right.
-        let origin = surface.point + 1e-6 * surface.outward_normal;
-        let towards = lights[1].position - origin;
-        let textbook = Answer::ShadowRay(Some((
-            Ray {
-                origin,
-                direction: towards.normalize(),
-            },
-            towards.length() * 0.9999,
-        )));
-        assert_eq!(
-            compare(&call, &textbook, &reference, false, &Tolerance::default()),
-            Verdict::Right
-        );
-        // On the surface itself: the origin is wrong.
-        let on = surface.point;
-        let acne = Answer::ShadowRay(Some((
-            Ray {
-                origin: on,
-                direction: (lights[1].position - on).normalize(),
-            },
-            1.0,
-        )));
-        let Verdict::Wrong(wrong) = compare(&call, &acne, &reference, false, &Tolerance::default())
-        else {
-            panic!("no offset must be wrong");
-        };
-        assert_eq!(wrong.quantity, "origin");
-        // Towards light 0 instead of light 1: the direction is wrong.
-        let other = Robust.shadow_ray(&surface, &lights, 0);
-        let Verdict::Wrong(wrong) = compare(
+        let judge = |answer: &Answer| match compare(
             &call,
-            &Answer::ShadowRay(other),
+            answer,
             &reference,
             false,
             &Tolerance::default(),
-        ) else {
-            panic!("the wrong light must be wrong");
+        ) {
+            Verdict::Wrong(wrong) => Some(wrong.quantity),
+            _ => None,
         };
-        assert_eq!(wrong.quantity, "direction");
+        assert_eq!(judge(&reference), None);
+        let towards = light - origin;
+        let ray = |o: Vec3, d: Vec3, t: f64| {
+            Answer::ShadowRay(Some((
+                Ray {
+                    origin: o,
+                    direction: d,
+                },
+                t,
+            )))
+        };
+        assert_eq!(
+            judge(&ray(origin, towards.normalize(), towards.length() * 0.9999)),
+            None
+        );
+        assert_eq!(
+            judge(&ray(
+                origin + 1e-6 * Vec3::Y,
+                towards.normalize(),
+                towards.length()
+            ))
+            .as_deref(),
+            Some("origin")
+        );
+        assert_eq!(
+            judge(&ray(origin, -towards.normalize(), towards.length())).as_deref(),
+            Some("direction")
+        );
+        assert_eq!(
+            judge(&ray(origin, towards.normalize(), f64::INFINITY)).as_deref(),
+            Some("t_max")
+        );
     }
 }

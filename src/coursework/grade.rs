@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use crate::stages::kernels::Kernels;
+use crate::stages::Stages;
 
 use super::cases::Case;
 use super::finding::Status;
@@ -160,7 +160,7 @@ pub fn run_in_child(program: &PathBuf, args: &[String], case: &Case) -> CaseResu
 
 /// Runs every case with `runner`, up to `jobs` at once; the results in the cases' order.
 #[must_use]
-pub fn grade<K: Kernels>(
+pub fn grade<K: Stages>(
     student: &K,
     cases: &[Case],
     runner: &Runner,

@@ -23,7 +23,16 @@ use crate::ground::math::{is_finite3, Color, Vec3};
 use crate::ground::ray::Ray;
 use crate::scene::camera::Camera;
 use crate::scene::light::PointLight;
-use crate::stages::kernels::{Kernels, LightAtPoint, Robust};
+use crate::stages::intersection::{PolygonIntersection, ShapeIntersection, SphereIntersection};
+use crate::stages::kernels::Robust;
+use crate::stages::recursion::Recursion;
+use crate::stages::reflection::Reflection;
+use crate::stages::refraction::Refraction;
+use crate::stages::shading::{LightAtPoint, Shading};
+use crate::stages::shadow::Shadows;
+use crate::stages::spawning::Spawning;
+use crate::stages::viewing::Viewing;
+use crate::stages::Stages;
 
 use super::call::{Answer, Call};
 
@@ -62,7 +71,7 @@ fn v3(v: Vec3) -> String {
     format!("({}, {}, {})", v.x, v.y, v.z)
 }
 
-impl<'k, K: Kernels> Guarded<'k, K> {
+impl<'k, K: Stages> Guarded<'k, K> {
     /// The student's stages `student` behind the guard.
     #[must_use]
     pub fn new(student: &'k K) -> Self {
@@ -170,9 +179,27 @@ impl<'k, K: Kernels> Guarded<'k, K> {
 
     /// Records `call`'s answer `answer` as broken because of `problem`.
     fn broken(&self, call: &Call, ray: Option<&Ray>, answer: &Answer, problem: String) {
+        self.broken_quantity(
+            call,
+            super::compare::quantity_of(call),
+            ray,
+            answer,
+            problem,
+        );
+    }
+
+    /// [`Guarded::broken`], naming the quantity of the answer that is broken.
+    fn broken_quantity(
+        &self,
+        call: &Call,
+        quantity: &str,
+        ray: Option<&Ray>,
+        answer: &Answer,
+        problem: String,
+    ) {
         let violation = Violation {
             method: call.method().name().to_string(),
-            quantity: super::compare::quantity_of(call).to_string(),
+            quantity: quantity.to_string(),
             call: call.short(),
             ray: ray.map(|r| (r.origin, r.direction)),
             answer: answer.text(),
@@ -201,7 +228,7 @@ impl<'k, K: Kernels> Guarded<'k, K> {
     }
 }
 
-impl<K: Kernels> Kernels for Guarded<'_, K> {
+impl<K: Stages> Viewing for Guarded<'_, K> {
     fn viewing_ray(&self, camera: &Camera, sx: f64, sy: f64) -> Ray {
         let ray = self.student.viewing_ray(camera, sx, sy);
         if is_finite3(ray.origin) && unit(ray.direction, 1e-9) {
@@ -215,7 +242,9 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
         );
         Robust.viewing_ray(camera, sx, sy)
     }
+}
 
+impl<K: Stages> SphereIntersection for Guarded<'_, K> {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
         let t = self.student.intersect_sphere(ray, sphere, t_max);
         let call = || Call::IntersectSphere {
@@ -258,7 +287,9 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
         );
         Robust.sphere_normal(sphere, p)
     }
+}
 
+impl<K: Stages> PolygonIntersection for Guarded<'_, K> {
     fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
         let hit = self.student.intersect_polygon(ray, polygon, t_max);
         let call = || Call::IntersectPolygon {
@@ -272,10 +303,11 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
             Robust.intersect_polygon(ray, polygon, t_max)
         }
     }
+}
 
-    // The shapes no assignment sets: the student's answer when it keeps the method's
-    // promise, the reference's (and a recorded violation) when it does not.
-
+// The shapes no assignment sets: the student's answer when it keeps the method's
+// promise, the reference's (and a recorded violation) when it does not.
+impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
     fn intersect_concave_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<f64> {
         let t = self.student.intersect_concave_polygon(ray, polygon, t_max);
         let shape = format!("{} vertices", polygon.vertices.len());
@@ -359,25 +391,28 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
         );
         Robust.smooth_normal(triangle, b)
     }
+}
 
+impl<K: Stages> Spawning for Guarded<'_, K> {
     fn spawn_origin(&self, surface: &SurfacePoint, direction: Vec3) -> Vec3 {
         let origin = self.student.spawn_origin(surface, direction);
         if is_finite3(origin) {
             return origin;
         }
-        self.record_text(
-            "spawn_origin",
-            format!(
-                "spawn_origin(p = {}, direction = {})",
-                v3(surface.point),
-                v3(direction)
-            ),
-            v3(origin),
+        self.broken(
+            &Call::SpawnOrigin {
+                surface: *surface,
+                direction,
+            },
+            None,
+            &Answer::Point(origin),
             "a ray's origin must be finite".into(),
         );
         Robust.spawn_origin(surface, direction)
     }
+}
 
+impl<K: Stages> Shading for Guarded<'_, K> {
     fn ambient(&self, ia: Color, kd: f64, color: Color) -> Color {
         let c = self.student.ambient(ia, kd, color);
         if is_finite3(c) {
@@ -406,43 +441,62 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
         );
         Robust.light_intensity(at)
     }
+}
 
+impl<K: Stages> Shadows for Guarded<'_, K> {
     fn shoots_shadow_ray(&self, n: Vec3, l: Vec3) -> bool {
         self.student.shoots_shadow_ray(n, l)
     }
 
-    fn shadow_ray(
-        &self,
-        surface: &SurfacePoint,
-        lights: &[PointLight],
-        j: usize,
-    ) -> Option<(Ray, f64)> {
-        let answer = self.student.shadow_ray(surface, lights, j);
-        match answer {
-            Some((ray, t_max))
-                if !(is_finite3(ray.origin)
-                    && unit(ray.direction, 1e-9)
-                    && t_max.is_finite()
-                    && t_max > 0.0) =>
-            {
-                let call = Call::ShadowRay {
-                    surface: *surface,
-                    lights: lights.to_vec(),
-                    j,
-                };
-                self.broken(
-                    &call,
-                    None,
-                    &Answer::ShadowRay(answer),
-                    "a shadow ray needs a finite origin, a unit direction and a finite t_max > 0"
-                        .into(),
-                );
-                Robust.shadow_ray(surface, lights, j)
-            }
-            _ => answer,
-        }
+    fn shadow_ray(&self, origin: Vec3, light: &PointLight) -> Option<(Ray, f64)> {
+        let answer = self.student.shadow_ray(origin, light);
+        let Some((ray, t_max)) = answer else {
+            return answer;
+        };
+        // An infinite t_max is a search without a limit, which the tracer can run: whether
+        // it is right is the grader's to say, not the guard's.
+        let broken = if !is_finite3(ray.origin) {
+            Some(("origin", "a shadow ray needs a finite origin"))
+        } else if !unit(ray.direction, 1e-9) {
+            Some(("direction", "a shadow ray's direction must be unit"))
+        } else if t_max.is_nan() || t_max <= 0.0 {
+            Some(("t_max", "a shadow ray needs a t_max > 0"))
+        } else {
+            None
+        };
+        let Some((quantity, problem)) = broken else {
+            return answer;
+        };
+        let call = Call::ShadowRay {
+            origin,
+            light: light.position,
+        };
+        self.broken_quantity(
+            &call,
+            quantity,
+            None,
+            &Answer::ShadowRay(answer),
+            problem.into(),
+        );
+        Robust.shadow_ray(origin, light)
     }
 
+    fn shadow_filter(&self, kt: f64) -> f64 {
+        let share = self.student.shadow_filter(kt);
+        if share.is_finite() && (0.0..=1.0).contains(&share) {
+            return share;
+        }
+        self.broken(
+            &Call::ShadowFilter { kt },
+            None,
+            &Answer::Number(share),
+            format!("{share}: the share of light a surface lets through is a number from 0 to 1"),
+        );
+        Robust.shadow_filter(kt)
+    }
+}
+
+impl<K: Stages> Reflection for Guarded<'_, K> {
     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
         let r = self.student.reflect(d, n);
         if unit(r, 1e-9) {
@@ -456,7 +510,9 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
         );
         Robust.reflect(d, n)
     }
+}
 
+impl<K: Stages> Refraction for Guarded<'_, K> {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
         let t = self.student.refract(d, n, eta_i, eta_t);
         match t {
@@ -474,6 +530,22 @@ impl<K: Kernels> Kernels for Guarded<'_, K> {
             }
             _ => t,
         }
+    }
+}
+
+impl<K: Stages> Recursion for Guarded<'_, K> {
+    fn weights(&self, weight: f64, ks: f64, kt: f64) -> (f64, f64) {
+        let (ws, wt) = self.student.weights(weight, ks, kt);
+        if ws.is_finite() && wt.is_finite() && ws >= 0.0 && wt >= 0.0 {
+            return (ws, wt);
+        }
+        self.broken(
+            &Call::Weights { weight, ks, kt },
+            None,
+            &Answer::Weights(ws, wt),
+            "a ray's weight is a finite number ≥ 0".into(),
+        );
+        Robust.weights(weight, ks, kt)
     }
 
     fn combine(&self, il: Color, ks: f64, is: Color, kt: f64, it: Color) -> Color {
@@ -496,11 +568,23 @@ mod tests {
     use super::*;
 
     struct Unnormalised;
-    impl Kernels for Unnormalised {
+    impl Reflection for Unnormalised {
         fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
             2.0 * (d - 2.0 * d.dot(n) * n)
         }
     }
+
+    crate::reference_stages!(
+        Unnormalised: Viewing,
+        SphereIntersection,
+        PolygonIntersection,
+        ShapeIntersection,
+        Spawning,
+        Shading,
+        Shadows,
+        Refraction,
+        Recursion
+    );
 
     #[test]
     fn a_broken_answer_is_kept_and_replaced_by_the_reference() {
@@ -523,11 +607,23 @@ mod tests {
 
     /// A cylinder test that answers `t` whatever the ray.
     struct Cylinders(f64);
-    impl Kernels for Cylinders {
+    impl ShapeIntersection for Cylinders {
         fn intersect_cylinder(&self, _ray: &Ray, _cylinder: &Cylinder, _t_max: f64) -> Option<f64> {
             Some(self.0)
         }
     }
+
+    crate::reference_stages!(
+        Cylinders: Viewing,
+        SphereIntersection,
+        PolygonIntersection,
+        Spawning,
+        Shading,
+        Shadows,
+        Reflection,
+        Refraction,
+        Recursion
+    );
 
     #[test]
     fn the_shapes_no_assignment_sets_are_the_students_too() {

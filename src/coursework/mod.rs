@@ -1,9 +1,11 @@
 //! Coursework: a student writes one stage of the algorithm, runs it inside the reference
 //! tracer, and a grader names the first quantity it gets wrong.
 //!
-//! A student's stages are an implementation of [`Kernels`] that overrides the methods of
-//! one [`Assignment`] and keeps the reference for everything else, so that a mistake shows
-//! in one stage only. `whitted coursework new DIR --assignment NAME` writes a small cargo
+//! A student's stages implement every unit of [`crate::stages`]: the unit (or two) of one
+//! [`Assignment`] whole, with the student's code, and every other unit as the reference
+//! ([`crate::reference_stages`]), so that a mistake shows in one stage only; the tracer
+//! calls the student's unit wherever the lecture uses that step (the sphere test answers
+//! shadow rays too, and where a secondary ray starts is the student's). `whitted coursework new DIR --assignment NAME` writes a small cargo
 //! project whose `main` hands the stages to [`main`]; the student then has
 //!
 //! ```text
@@ -27,16 +29,19 @@
 //!
 //! ```
 //! use whitted::coursework::{check, Assignment, CheckOptions};
-//! use whitted::stages::kernels::Kernels;
-//! use whitted::ground::math::Vec3;
+//! use whitted::coursework::prelude::*;
 //!
 //! /// A student's reflection: the lecture's formula.
 //! struct Mine;
-//! impl Kernels for Mine {
+//! impl Reflection for Mine {
 //!     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
 //!         d - 2.0 * d.dot(n) * n
 //!     }
 //! }
+//! whitted::reference_stages!(
+//!     Mine: Viewing, SphereIntersection, PolygonIntersection, ShapeIntersection, Spawning,
+//!     Shading, Shadows, Refraction, Recursion
+//! );
 //!
 //! let report = check(Assignment::Reflection, &Mine, &CheckOptions::default()).unwrap();
 //! assert!(report.all_passed(), "{}", report.to_text());
@@ -47,16 +52,19 @@
 //!
 //! ```
 //! use whitted::coursework::{check, Assignment, CheckOptions};
-//! use whitted::stages::kernels::Kernels;
-//! use whitted::ground::math::Vec3;
+//! use whitted::coursework::prelude::*;
 //!
 //! /// The sign of the 2 (d · n) n term flipped.
 //! struct Flipped;
-//! impl Kernels for Flipped {
+//! impl Reflection for Flipped {
 //!     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
 //!         d + 2.0 * d.dot(n) * n
 //!     }
 //! }
+//! whitted::reference_stages!(
+//!     Flipped: Viewing, SphereIntersection, PolygonIntersection, ShapeIntersection, Spawning,
+//!     Shading, Shadows, Refraction, Recursion
+//! );
 //!
 //! let report = check(Assignment::Reflection, &Flipped, &CheckOptions::default()).unwrap();
 //! assert_eq!(report.score(), 0.0);
@@ -79,7 +87,7 @@ pub mod compare;
 pub mod finding;
 pub mod grade;
 pub mod guard;
-mod hints;
+pub mod hints;
 pub mod measure;
 pub mod report;
 pub mod run;
@@ -89,7 +97,7 @@ pub mod template;
 use std::process::ExitCode;
 
 use crate::ground::error::{Error, Result};
-use crate::stages::kernels::Kernels;
+use crate::stages::Stages;
 
 pub use args::{Format, Request};
 pub use assignment::{Assignment, Method};
@@ -103,7 +111,7 @@ pub use guard::Guarded;
 pub use report::Report;
 pub use run::{run_case, CaseResult};
 
-/// What a student's `src/lib.rs` needs: the trait and the types its methods take.
+/// What a student's `src/lib.rs` needs: the units' traits and the types their methods take.
 pub mod prelude {
     pub use crate::geometry::cone::Cone;
     pub use crate::geometry::cylinder::Cylinder;
@@ -115,14 +123,18 @@ pub mod prelude {
     pub use crate::ground::ray::Ray;
     pub use crate::scene::camera::Camera;
     pub use crate::scene::light::PointLight;
-    pub use crate::stages::kernels::{Kernels, LightAtPoint};
+    pub use crate::stages::shading::LightAtPoint;
+    pub use crate::stages::{
+        PolygonIntersection, Recursion, Reflection, Refraction, Shading, Shadows,
+        ShapeIntersection, Spawning, SphereIntersection, Stages, Viewing,
+    };
 }
 
 /// The student's program: reads the command line (see [`args::help`]) and runs it with
 /// `stages`, the student's implementation of `assignment`. Returns the exit code: 0 on
 /// success and when every case passes, 1 when a case fails or an input is bad, 2 for a
 /// mistake on the command line.
-pub fn main<K: Kernels>(assignment: Assignment, stages: &K) -> ExitCode {
+pub fn main<K: Stages>(assignment: Assignment, stages: &K) -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match run(assignment, stages, &args) {
         Ok(()) => ExitCode::SUCCESS,
@@ -138,7 +150,7 @@ pub fn main<K: Kernels>(assignment: Assignment, stages: &K) -> ExitCode {
 ///
 /// # Errors
 /// What went wrong; [`Error::Status`]`(1)` when `check` finds a case that fails.
-pub fn run<K: Kernels>(assignment: Assignment, stages: &K, args: &[String]) -> Result<()> {
+pub fn run<K: Stages>(assignment: Assignment, stages: &K, args: &[String]) -> Result<()> {
     let request =
         args::parse(args).map_err(|e| Error::Usage(format!("{e} (see `cargo run -- help`)")))?;
     match request {
@@ -210,7 +222,7 @@ pub fn run<K: Kernels>(assignment: Assignment, stages: &K, args: &[String]) -> R
 ///
 /// # Errors
 /// A case that cannot be read.
-pub fn child_main<K: Kernels>(stages: &K, file: &str, index: usize) -> Result<()> {
+pub fn child_main<K: Stages>(stages: &K, file: &str, index: usize) -> Result<()> {
     let case = cases::case_at(&cases::Origin {
         file: file.to_string(),
         index,

@@ -8,7 +8,9 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::stages::kernels::{Kernels, Robust};
+use crate::stages::kernels::Robust;
+
+use crate::stages::Stages;
 
 use super::cases::{Case, CaseKind, Visibility};
 use super::compare::{compare, Verdict};
@@ -116,7 +118,7 @@ pub fn catching<T>(f: impl FnOnce() -> T) -> Result<T, String> {
 /// Runs `case` on `student` in this process. A panic in the student's code ends the case
 /// (and only the case) as [`Status::Panicked`]; there is no time limit here (the grader's
 /// child processes have one).
-pub fn run_case<K: Kernels>(student: &K, case: &Case) -> CaseResult {
+pub fn run_case<K: Stages>(student: &K, case: &Case) -> CaseResult {
     let started = Instant::now();
     let mut result = match &case.kind {
         CaseKind::Unit(inputs) => {

@@ -16,7 +16,9 @@ use crate::ground::math::{Color, UNIT_ROUNDOFF};
 use crate::record::raytree::{PixelTree, TreeRecorder};
 use crate::record::recorder::{Outcome, RayStart, Recorder};
 use crate::search::ObjectList;
-use crate::stages::kernels::{Kernels, Robust};
+use crate::stages::kernels::Robust;
+
+use crate::stages::Stages;
 use crate::teach::diff::{diff_trees, Difference, Tolerances};
 use crate::teach::explain::formulas::formula;
 use crate::tracer::Tracer;
@@ -58,7 +60,7 @@ impl Recorder for Rays {
 }
 
 /// Every pixel's colour and number of rays, row by row.
-fn render<K: Kernels>(
+fn render<K: Stages>(
     tracer: &Tracer<'_>,
     kernels: &K,
     guard_pixel: impl Fn(u32, u32),
@@ -76,7 +78,7 @@ fn render<K: Kernels>(
     pixels
 }
 
-fn tree<K: Kernels>(tracer: &Tracer<'_>, kernels: &K, (x, y): (u32, u32)) -> PixelTree {
+fn tree<K: Stages>(tracer: &Tracer<'_>, kernels: &K, (x, y): (u32, u32)) -> PixelTree {
     let mut recorder = TreeRecorder::new(tracer.scene);
     tracer.trace_pixel_with(kernels, &ObjectList, x, y, &mut recorder);
     recorder.trees.remove(0)
@@ -113,7 +115,7 @@ fn unexplained(difference: &Difference) -> Finding {
 ///
 /// # Errors
 /// If the scene does not load.
-pub fn run_scene<K: Kernels>(
+pub fn run_scene<K: Stages>(
     guard: &Guarded<'_, K>,
     student: &K,
     case: &SceneCase,

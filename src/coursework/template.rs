@@ -146,13 +146,11 @@ pub fn lib_rs(assignment: Assignment) -> String {
         + &fill(methods_template(assignment), assignment, &dependency)
 }
 
-/// `lib_rs` with its `impl Kernels for Stages` block replaced by `block` (what a student
-/// does who pastes a whole answer in).
+/// `lib_rs` with everything from its first `impl` block on replaced by `block` (what a
+/// student does who pastes a whole answer in).
 #[must_use]
 pub fn with_methods(lib_rs: &str, block: &str) -> String {
-    let start = lib_rs
-        .find("impl Kernels for Stages {")
-        .unwrap_or(lib_rs.len());
+    let start = lib_rs.find("\nimpl ").map_or(lib_rs.len(), |i| i + 1);
     format!("{}{}", &lib_rs[..start], block)
 }
 
@@ -282,6 +280,9 @@ mod tests {
         assert!(pasted.contains("d - 2.0 * d.dot(n) * n"));
         assert!(!pasted.contains("placeholder"));
         assert!(pasted.starts_with("//! Assignment: the mirror direction"));
-        assert!(pasted.ends_with("}\n"));
+        assert!(
+            pasted.ends_with(");\n"),
+            "the answer ends with the reference's units"
+        );
     }
 }

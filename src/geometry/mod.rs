@@ -102,7 +102,7 @@ impl Shape {
     /// rounding error (componentwise).
     ///
     /// ```text
-    /// p = e + t d                         (what the lecture computes, slide 16)
+    /// p = e + t d                         (slide 16: the root plugged into the ray equation)
     /// ```
     /// Where the test says more than `t`, the point is rebuilt from it, so that its error
     /// depends on the shape's size, not on how far the ray came: on a sphere, moved back

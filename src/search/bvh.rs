@@ -14,7 +14,7 @@
 //! The layout is compact: each node holds the boxes of its two children (in `f32`,
 //! rounded outwards so that they still hold what they bound), the links to them and the
 //! lowest object index below each, 64 bytes, one cache line; the tree is stored depth
-//! first. The box test is the robust slab test of [`super::aabb`]. The build is in
+//! first. The box test is the robust slab test of [`crate::geometry::aabb`]. The build is in
 //! `accel/bvh/build.rs`.
 
 mod build;
@@ -28,8 +28,8 @@ use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
 use crate::search::AccelChoice;
-use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
+use crate::stages::Stages;
 
 /// The deepest a traversal's stack can grow: the build keeps the tree shallower.
 const STACK: usize = 64;
@@ -198,7 +198,7 @@ impl Accel for Bvh {
     /// ```
     /// The farther box the ray enters waits on a stack while the nearer one is visited; when
     /// it comes off the stack it is skipped if it starts beyond the best hit found since.
-    fn closest_hit<K: Kernels, C: Tally>(
+    fn closest_hit<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -269,7 +269,7 @@ impl Accel for Bvh {
     /// the same walk, for hits in (0, t_max); an opaque object ends the search,
     /// except among objects numbered lower than it (the list's blocker is the lowest)
     /// ```
-    fn transmittance<K: Kernels, C: Tally>(
+    fn transmittance<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,

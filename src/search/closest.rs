@@ -23,9 +23,8 @@ use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
 use crate::search::Accel;
-use crate::stages::intersection::Intersect;
-use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
+use crate::stages::Stages;
 
 /// The relative margin `m` within which two hits count as a near-tie: `2⁻²⁰`.
 ///
@@ -78,7 +77,7 @@ impl Closest {
 
     /// Tests object `index` with the current limit and keeps its hit.
     #[inline(always)]
-    pub fn test<K: Kernels>(&mut self, scene: &Scene, kernels: &K, ray: &Ray, index: u32) {
+    pub fn test<K: Stages>(&mut self, scene: &Scene, kernels: &K, ray: &Ray, index: u32) {
         let limit = self.limit();
         if let Some(hit) = kernels.intersect(&scene.objects[index as usize].shape, ray, limit) {
             self.offer(index, hit);
@@ -121,7 +120,7 @@ impl Closest {
     /// difference to that object's answer. When `S` reaches past `t_best · (1 + 2m)` (a
     /// chain of near-ties, where objects beyond the limit might belong to it), or more
     /// hits were found than can be kept, the list runs instead.
-    pub fn finish<K: Kernels, C: Tally>(
+    pub fn finish<K: Stages, C: Tally>(
         &mut self,
         scene: &Scene,
         kernels: &K,
@@ -202,7 +201,7 @@ impl Shadow {
 
     /// Tests object `index` (below [`Shadow::below`]) for crossings in `(0, t_max)`.
     #[inline(always)]
-    pub fn test<K: Kernels>(
+    pub fn test<K: Stages>(
         &mut self,
         scene: &Scene,
         kernels: &K,
@@ -215,8 +214,8 @@ impl Shadow {
         let mut crossings = 0;
         kernels.crossings(&object.shape, ray, t_max, |_| crossings += 1);
         if crossings > 0 {
-            let kt = scene.materials[object.material].kt;
-            if kt == 0.0 {
+            let share = kernels.shadow_filter(scene.materials[object.material].kt);
+            if share == 0.0 {
                 self.blocker = self.blocker.min(index);
                 self.below = match self.rule {
                     Blocker::Any => 0,
@@ -225,7 +224,7 @@ impl Shadow {
             } else if self.len == FILTERS {
                 self.overflow = true;
             } else {
-                self.filters[self.len] = (index, kt, crossings);
+                self.filters[self.len] = (index, share, crossings);
                 self.len += 1;
             }
         }
@@ -237,7 +236,7 @@ impl Shadow {
     /// blocked: S = 0, the blocker is the lowest-numbered opaque object crossed (the first met, for Blocker::Any)
     /// otherwise: S = Π Kt^crossings over the transparent objects crossed, in index order
     /// ```
-    pub fn finish<K: Kernels, C: Tally>(
+    pub fn finish<K: Stages, C: Tally>(
         &mut self,
         scene: &Scene,
         kernels: &K,
@@ -261,8 +260,8 @@ impl Shadow {
         let filters = &mut self.filters[..self.len];
         filters.sort_unstable_by_key(|f| f.0);
         let mut transmittance = 1.0;
-        for &(_, kt, crossings) in filters.iter() {
-            transmittance *= kt.powi(crossings);
+        for &(_, share, crossings) in filters.iter() {
+            transmittance *= share.powi(crossings);
         }
         Transmission {
             transmittance,

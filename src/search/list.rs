@@ -4,9 +4,8 @@ use super::{Accel, Blocker, Tally};
 use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
-use crate::stages::intersection::Intersect;
-use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
+use crate::stages::Stages;
 
 /// No acceleration: the scene's objects in their order, each tested once per ray.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -22,7 +21,7 @@ impl Accel for ObjectList {
     /// polygon test, which compares `t` scaled by its determinant, may take an equal one.
     /// The accelerators reproduce exactly these comparisons ([`super::closest`]).
     #[inline]
-    fn closest_hit<K: Kernels, C: Tally>(
+    fn closest_hit<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -44,11 +43,13 @@ impl Accel for ObjectList {
     /// ```text
     /// S = Π Kt over the surfaces crossed in (0, t_max);  S = 0 at the first opaque one
     /// ```
+    /// Each crossing filters the light by the stages' [`crate::stages::Shadows::shadow_filter`]
+    /// of its `Kt` (the reference: `Kt` itself); a surface that lets none through is opaque.
     /// Stops at the first opaque surface: a shadow ray only needs to know whether something
     /// is hit, not which hit is closest (slide 24). In index order, the first one met is the
     /// lowest-numbered, whichever [`Blocker`] is asked for.
     #[inline]
-    fn transmittance<K: Kernels, C: Tally>(
+    fn transmittance<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -64,16 +65,16 @@ impl Accel for ObjectList {
         };
         for (index, object) in scene.objects.iter().enumerate() {
             result.tests += 1;
-            let kt = scene.materials[object.material].kt;
             let mut crossings = 0;
             kernels.crossings(&object.shape, ray, t_max, |_| crossings += 1);
             if crossings > 0 {
-                if kt == 0.0 {
+                let share = kernels.shadow_filter(scene.materials[object.material].kt);
+                if share == 0.0 {
                     result.transmittance = 0.0;
                     result.blocker = Some(index);
                     break;
                 }
-                result.transmittance *= kt.powi(crossings);
+                result.transmittance *= share.powi(crossings);
             }
         }
         cost.tests(result.tests);

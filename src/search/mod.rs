@@ -32,8 +32,8 @@ use crate::geometry::ShapeHit;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
 use crate::stages::choice::KernelChoice;
-use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
+use crate::stages::Stages;
 
 /// What a search cost: the work the statistics, the ray tree and `explain` report.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
@@ -95,7 +95,7 @@ impl Tally for NoTally {
 pub trait Accel: Sync {
     /// The closest object the ray hits in `(0, ∞)`: its index in `scene.objects` and where.
     /// Ties in `t` are settled as the list settles them (the lower index, for spheres).
-    fn closest_hit<K: Kernels, C: Tally>(
+    fn closest_hit<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -106,7 +106,7 @@ pub trait Accel: Sync {
     /// What a shadow ray lets through up to `t_max` (see [`transmittance`]):
     /// `Π Kt` over the transparent surfaces it crosses, 0 at an opaque one; `blocker` says
     /// which opaque object to name when several are in the way.
-    fn transmittance<K: Kernels, C: Tally>(
+    fn transmittance<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -226,7 +226,7 @@ impl Accelerator {
 
 impl Accel for Accelerator {
     #[inline]
-    fn closest_hit<K: Kernels, C: Tally>(
+    fn closest_hit<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -241,7 +241,7 @@ impl Accel for Accelerator {
     }
 
     #[inline]
-    fn transmittance<K: Kernels, C: Tally>(
+    fn transmittance<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,

@@ -23,8 +23,8 @@ use crate::geometry::{Shape, ShapeHit};
 use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
 use crate::scene::Scene;
-use crate::stages::kernels::Kernels;
 use crate::stages::shadow::Transmission;
+use crate::stages::Stages;
 
 /// A group of objects and the sphere around them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -208,7 +208,7 @@ impl Accel for BoundingSpheres {
     /// tests = the objects of the groups whose sphere the ray meets
     /// ```
     /// A sphere that starts beyond the best hit so far is skipped too.
-    fn closest_hit<K: Kernels, C: Tally>(
+    fn closest_hit<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,
@@ -233,7 +233,7 @@ impl Accel for BoundingSpheres {
         closest.finish(scene, kernels, ray, cost)
     }
 
-    fn transmittance<K: Kernels, C: Tally>(
+    fn transmittance<K: Stages, C: Tally>(
         &self,
         scene: &Scene,
         kernels: &K,

@@ -6,9 +6,8 @@ use serde::Serialize;
 use crate::geometry::{Shape, ShapeHit, SurfacePoint};
 use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
-use crate::scene::light::PointLight;
-use crate::stages::intersection::Intersect;
-use crate::stages::kernels::Kernels;
+use crate::scene::light::{to_light, PointLight};
+use crate::stages::{Shadows, Stages};
 
 /// Which intersection and ray-spawning kernels the tracer uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
@@ -61,29 +60,26 @@ impl KernelChoice {
         matches!(self, Self::RobustF32 | Self::NaiveF32)
     }
 
-    /// [`Intersect::intersect`] by the kernels this choice names.
+    /// [`Stages::intersect`] by the kernels this choice names.
     #[must_use]
     pub fn intersect(self, shape: &Shape, ray: &Ray, t_max: f64) -> Option<ShapeHit> {
         crate::with_kernels!(self, |k| k.intersect(shape, ray, t_max))
     }
 
-    /// [`Intersect::crossings`] by the kernels this choice names.
+    /// [`Stages::crossings`] by the kernels this choice names.
     pub fn crossings(self, shape: &Shape, ray: &Ray, t_max: f64, crossing: impl FnMut(f64)) {
         crate::with_kernels!(self, |k| k.crossings(shape, ray, t_max, crossing));
     }
 
     /// The shadow ray from `surface` towards `light` and where it stops
-    /// ([`Kernels::shadow_ray`]), by the kernels this choice names.
+    /// ([`Shadows::shadow_ray`] from where [`Stages::spawn`] starts it), by the kernels this choice names.
     #[must_use]
     pub fn shadow_ray(self, surface: &SurfacePoint, light: &PointLight) -> Option<(Ray, f64)> {
-        crate::with_kernels!(self, |k| k.shadow_ray(
-            surface,
-            std::slice::from_ref(light),
-            0
-        ))
+        let (towards, _) = to_light(surface.point, light)?;
+        crate::with_kernels!(self, |k| k.shadow_ray(k.spawn(surface, towards), light))
     }
 
-    /// [`Intersect::spawn`] by the kernels this choice names.
+    /// [`Stages::spawn`] by the kernels this choice names.
     #[must_use]
     pub fn spawn(self, surface: &SurfacePoint, direction: Vec3) -> Vec3 {
         crate::with_kernels!(self, |k| k.spawn(surface, direction))

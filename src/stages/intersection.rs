@@ -1,145 +1,275 @@
-//! Stage 2 as the tracer runs it (slides 13-20): the intersection test of each shape by the
-//! kernels' formulas, the surface point of the closest hit, the normal shading uses there,
-//! and where a secondary ray leaving it starts.
+//! Stage 2 as units: the intersection test of each shape, the ray-sphere test (slides
+//! 14-16) and the ray-polygon test (slides 17-20) and this project's other shapes, a unit a
+//! course may replace shape by shape. The formulas themselves are geometry's
+//! ([`crate::geometry`]); each method here defaults to the reference.
 //!
-//! The formulas themselves are geometry's ([`crate::geometry`]); which of them run is the
-//! kernels' choice ([`Kernels`]). [`Intersect`] gives every implementation of the kernels
-//! these steps, shape by shape, so that the tracer, the search for hits and the teaching
-//! tools ask one question ("where does this ray meet this shape?") and get the kernels'
-//! answer.
+//! A shadow ray needs every crossing of a transparent object, not only the closest (a
+//! glass ball, crossed twice, filters the light twice): the quadrics' units answer that
+//! too (`sphere_crossings`, ...). A test that only finds the first hit finds the others by
+//! continuing the ray from where the next ray would start ([`continued_crossings`]).
 
-use crate::geometry::{Shape, ShapeHit, SurfacePoint};
+use crate::geometry::cone::{self, intersect_cone, Cone};
+use crate::geometry::crossings::intersect_concave_polygon;
+use crate::geometry::cylinder::{self, intersect_cylinder, Cylinder};
+use crate::geometry::polygon::{intersect_polygon, Polygon};
+use crate::geometry::sphere::{self, intersect_sphere, Sphere};
+use crate::geometry::triangle::{self, Triangle};
+use crate::geometry::{ShapeHit, SurfacePoint};
 use crate::ground::math::{is_finite3, Vec3};
 use crate::ground::ray::Ray;
-use crate::stages::kernels::Kernels;
+use crate::stages::spawning::Spawning;
 
-/// The steps of stage 2 for any shape, by the kernels' formulas. Implemented for every
-/// [`Kernels`]; nothing to override here: a course replaces the formulas, in [`Kernels`].
-pub trait Intersect: Kernels {
-    /// The ray's closest hit with `shape` in `(0, t_max)`.
+/// Ray-sphere intersection (slides 13-16), a unit a course may replace.
+pub trait SphereIntersection {
+    /// the smallest `t` in `(0, t_max)` at which `ray` meets `sphere`.
     ///
     /// ```text
-    /// sphere:  A t² + B t + C = 0, the smallest t > 0          (slides 14-16)
-    /// polygon: t = ((p0 − e) · n) / (d · n), inside every edge (slides 17-20)
+    /// A t² + B t + C = 0,   t = (−B ∓ √(B² − 4AC)) / 2A,   the smallest t > 0
     /// ```
+    /// Reference: [`intersect_sphere`] (Hearn–Baker discriminant, stable roots).
     #[inline]
-    #[must_use]
-    fn intersect(&self, shape: &Shape, ray: &Ray, t_max: f64) -> Option<ShapeHit> {
-        let hit = match shape {
-            Shape::Sphere(s) => self.intersect_sphere(ray, s, t_max).map(ShapeHit::at),
-            Shape::Polygon(p) if p.convex => self.intersect_polygon(ray, p, t_max),
-            Shape::Polygon(p) => self
-                .intersect_concave_polygon(ray, p, t_max)
-                .map(ShapeHit::at),
-            Shape::Cylinder(c) => self.intersect_cylinder(ray, c, t_max).map(ShapeHit::at),
-            Shape::Cone(c) => self.intersect_cone(ray, c, t_max).map(ShapeHit::at),
-            Shape::Triangle(triangle) => self.intersect_triangle(ray, triangle, t_max),
-        };
-        debug_assert!(
-            hit.is_none_or(|h| h.t.is_finite() && h.t > 0.0),
-            "an intersection must be at a finite t > 0"
+    fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
+        intersect_sphere(ray, sphere, t_max)
+    }
+
+    /// For shadow rays: calls `crossing(t)` for every point in `(0, t_max)` where `ray`
+    /// crosses the sphere (a shadow ray through a glass ball crosses it twice).
+    ///
+    /// By default with this unit's own test and spawning: the first hit, then the first hit
+    /// of the ray continued from where a ray leaving that hit starts, twice at the most
+    /// ([`continued_crossings`]); a ray that starts on the surface and finds it again at
+    /// once crosses it once more. The reference ([`sphere_crossings`]) takes both roots of
+    /// one quadratic instead.
+    #[inline]
+    fn sphere_crossings(&self, ray: &Ray, sphere: &Sphere, t_max: f64, crossing: impl FnMut(f64))
+    where
+        Self: Spawning + Sized,
+    {
+        continued_crossings(
+            self,
+            ray,
+            t_max,
+            2,
+            |segment, t_max| {
+                let t = self.intersect_sphere(segment, sphere, t_max)?;
+                let (point, error) = sphere::sphere_hit_point(segment, sphere, t);
+                let outward_normal = self.sphere_normal(sphere, point);
+                Some((
+                    t,
+                    SurfacePoint {
+                        point,
+                        error,
+                        outward_normal,
+                    },
+                ))
+            },
+            crossing,
         );
-        hit
     }
 
-    /// Calls `crossing(t)` for every point where the ray crosses the surface of `shape` in
-    /// `(0, t_max)`: both roots of a sphere, cylinder or cone, the one hit of a polygon or
-    /// triangle. Shadow rays use it to filter light through every transparent surface on
-    /// their way.
+    /// the unit outward normal of `sphere` at the surface point `p`.
+    ///
+    /// ```text
+    /// n = (p − c) / R
+    /// ```
+    /// Reference: [`sphere::sphere_normal`].
     #[inline]
-    fn crossings(&self, shape: &Shape, ray: &Ray, t_max: f64, mut crossing: impl FnMut(f64)) {
-        match shape {
-            Shape::Sphere(s) => self.sphere_crossings(ray, s, t_max, crossing),
-            Shape::Cylinder(c) => self.cylinder_crossings(ray, c, t_max, crossing),
-            Shape::Cone(c) => self.cone_crossings(ray, c, t_max, crossing),
-            Shape::Polygon(_) | Shape::Triangle(_) => {
-                if let Some(hit) = self.intersect(shape, ray, t_max) {
-                    crossing(hit.t);
-                }
-            }
-        }
-    }
-
-    /// The full surface point of a hit that [`Intersect::intersect`] returned: the point
-    /// rebuilt where the test says it is ([`Shape::hit_point`]), its rounding-error bound,
-    /// and the outward normal there (a sphere's by the kernels' `sphere_normal`).
-    #[inline]
-    #[must_use]
-    fn surface_point(&self, shape: &Shape, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
-        let (point, error) = shape.hit_point(ray, hit);
-        let outward_normal = match shape {
-            Shape::Sphere(s) => self.sphere_normal(s, point),
-            _ => shape.outward_normal(point),
-        };
-        debug_assert!(
-            is_finite3(point) && is_finite3(error),
-            "a hit point and its error bound must be finite"
-        );
-        debug_assert!(
-            (outward_normal.length() - 1.0).abs() <= 1e-12,
-            "a normal must be finite and unit"
-        );
-        SurfacePoint {
-            point,
-            error,
-            outward_normal,
-        }
-    }
-
-    /// The normal that shading uses at a hit, on the side of `surface.outward_normal`'s
-    /// front: the geometric normal, except on a triangle with vertex normals, where it is
-    /// Phong's interpolation of them ([`Kernels::smooth_normal`]).
-    #[inline]
-    #[must_use]
-    fn shading_normal(&self, shape: &Shape, hit: &ShapeHit, surface: &SurfacePoint) -> Vec3 {
-        match shape {
-            Shape::Triangle(triangle) if triangle.normals.is_some() => {
-                let b = hit
-                    .fan
-                    .map_or_else(|| triangle.barycentric(surface.point), |(_, b)| b);
-                self.smooth_normal(triangle, b)
-            }
-            _ => surface.outward_normal,
-        }
-    }
-
-    /// The start of a secondary ray leaving `surface` along `direction`, as the kernels
-    /// place it ([`Kernels::spawn_origin`]): the robust ones past the point's
-    /// rounding-error bound, on the side `direction` leaves on; the naive ones on the point
-    /// itself, relying on their fixed epsilon.
-    #[inline]
-    #[must_use]
-    fn spawn(&self, surface: &SurfacePoint, direction: Vec3) -> Vec3 {
-        debug_assert!(is_finite3(direction), "spawned direction must be finite");
-        let origin = self.spawn_origin(surface, direction);
-        debug_assert!(is_finite3(origin), "spawned origin must be finite");
-        origin
+    fn sphere_normal(&self, sphere: &Sphere, p: Vec3) -> Vec3 {
+        sphere::sphere_normal(sphere, p)
     }
 }
 
-impl<K: Kernels> Intersect for K {}
+/// Ray-polygon intersection (slides 17-20), a unit a course may replace.
+pub trait PolygonIntersection {
+    /// where `ray` meets `polygon` in `(0, t_max)`.
+    ///
+    /// ```text
+    /// t = ((p0 − e) · n) / (d · n),   inside if (pt − pi) · qi ≥ 0 for every edge i
+    /// ```
+    /// Return [`ShapeHit::at`]`(t)` for a hit; the reference also returns where on the
+    /// polygon it is, so that the hit point can be rebuilt without rounding error.
+    /// Reference: [`intersect_polygon`] (watertight fan triangles).
+    #[inline]
+    fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
+        intersect_polygon(ray, polygon, t_max).map(|h| ShapeHit {
+            t: h.t,
+            fan: Some((h.fan, h.barycentric)),
+        })
+    }
+}
 
-#[cfg(test)]
-mod tests {
-    use super::Intersect;
-    use crate::geometry::{Shape, Sphere};
-    use crate::ground::math::Vec3;
-    use crate::ground::ray::Ray;
-    use crate::stages::kernels::Robust;
+/// The shapes beyond the lecture's sphere and convex polygon: concave polygons, open
+/// cylinders and cones, triangles with vertex normals (this project's additions), a unit a
+/// course may replace.
+pub trait ShapeIntersection {
+    /// Concave polygons: where `ray` meets a polygon with a clockwise turn, by the
+    /// crossings test (Haines, Graphics Gems IV).
+    ///
+    /// ```text
+    /// inside iff the half-line from pt crosses an odd number of edges
+    /// ```
+    /// Reference: [`intersect_concave_polygon`] (the count in the ray's frame, watertight).
+    #[inline]
+    fn intersect_concave_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<f64> {
+        intersect_concave_polygon(ray, polygon, t_max)
+    }
 
-    #[test]
-    fn sphere_crossings_are_both_roots() {
-        let shape = Shape::Sphere(Sphere {
-            center: Vec3::new(0.0, 0.0, 5.0),
-            radius: 1.0,
+    /// the smallest `t` in `(0, t_max)` at which `ray` meets the open cylinder.
+    ///
+    /// ```text
+    /// A t² + B t + C = 0 across the axis,   kept if 0 ≤ (e + t d − b) · a ≤ h
+    /// ```
+    /// Reference: [`intersect_cylinder`] (origin moved next to the cylinder, stable roots).
+    #[inline]
+    fn intersect_cylinder(&self, ray: &Ray, cylinder: &Cylinder, t_max: f64) -> Option<f64> {
+        intersect_cylinder(ray, cylinder, t_max)
+    }
+
+    /// For shadow rays: calls `crossing(t)` for every root between the cylinder's
+    /// ends in `(0, t_max)` (a shadow ray through a glass tube crosses its wall twice).
+    ///
+    /// Reference: [`cylinder::cylinder_roots`] past [`cylinder::cylinder_t_min`].
+    #[inline]
+    fn cylinder_crossings(
+        &self,
+        ray: &Ray,
+        cylinder: &Cylinder,
+        t_max: f64,
+        mut crossing: impl FnMut(f64),
+    ) {
+        let c = cylinder;
+        if c.sphere.misses(ray, c.frame.base, c.top(), c.radius) {
+            return;
+        }
+        let t_min = cylinder::cylinder_t_min(ray, c);
+        cylinder::cylinder_roots(ray, c, |t| {
+            if t > t_min && t < t_max {
+                crossing(t);
+            }
         });
-        let mut ts = Vec::new();
-        Robust.crossings(&shape, &Ray::new(Vec3::ZERO, Vec3::Z), 100.0, |t| {
-            ts.push(t)
+    }
+
+    /// the smallest `t` in `(0, t_max)` at which `ray` meets the open cone.
+    ///
+    /// ```text
+    /// A t² + B t + C = 0 for x² + y² = (rb − k z)²,   kept if 0 ≤ z ≤ h
+    /// ```
+    /// Reference: [`intersect_cone`] (origin moved next to the cone, stable roots).
+    #[inline]
+    fn intersect_cone(&self, ray: &Ray, cone: &Cone, t_max: f64) -> Option<f64> {
+        intersect_cone(ray, cone, t_max)
+    }
+
+    /// For shadow rays: calls `crossing(t)` for every root between the cone's
+    /// ends in `(0, t_max)`.
+    ///
+    /// Reference: [`cone::cone_roots`] past [`cone::cone_t_min`].
+    #[inline]
+    fn cone_crossings(&self, ray: &Ray, cone: &Cone, t_max: f64, mut crossing: impl FnMut(f64)) {
+        if cone
+            .sphere
+            .misses(ray, cone.frame.base, cone.top(), cone.base_radius)
+        {
+            return;
+        }
+        let t_min = cone::cone_t_min(ray, cone);
+        cone::cone_roots(ray, cone, |t| {
+            if t > t_min && t < t_max {
+                crossing(t);
+            }
         });
-        assert_eq!(ts, vec![4.0, 6.0]);
-        ts.clear();
-        Robust.crossings(&shape, &Ray::new(Vec3::ZERO, Vec3::Z), 5.0, |t| ts.push(t));
-        assert_eq!(ts, vec![4.0]);
+    }
+
+    /// where `ray` meets a triangle in `(0, t_max)`; the reference also returns
+    /// the hit's barycentric weights (as fan triangle 0), which smooth shading needs.
+    ///
+    /// ```text
+    /// t = ((p0 − e) · n) / (d · n),   inside if (pt − pi) · qi ≥ 0 for i = 0, 1, 2
+    /// ```
+    /// Reference: [`crate::geometry::polygon::intersect_triangle`] (watertight).
+    #[inline]
+    fn intersect_triangle(&self, ray: &Ray, triangle: &Triangle, t_max: f64) -> Option<ShapeHit> {
+        crate::geometry::polygon::intersect_triangle(ray, triangle.vertices, t_max).map(|h| {
+            ShapeHit {
+                t: h.t,
+                fan: Some((0, h.barycentric)),
+            }
+        })
+    }
+
+    /// the shading normal of a smooth triangle at barycentric weights `b`.
+    ///
+    /// ```text
+    /// ns = normalize(b0 n0 + b1 n1 + b2 n2)
+    /// ```
+    /// Reference: [`triangle::smooth_normal`] (Phong's interpolation).
+    #[inline]
+    fn smooth_normal(&self, triangle: &Triangle, b: [f64; 3]) -> Vec3 {
+        triangle::smooth_normal(triangle, b)
+    }
+}
+
+/// The reference's crossings of a ray with a sphere: every root of the ray-sphere
+/// quadratic in `(0, t_max)` (a shadow ray through a glass ball crosses it twice).
+///
+/// ```text
+/// both roots of the stable quadratic, kept if t_min < t < t_max
+/// ```
+/// Both roots of [`sphere::sphere_roots`] past [`sphere::sphere_t_min`].
+#[inline]
+pub fn sphere_crossings(ray: &Ray, sphere: &Sphere, t_max: f64, mut crossing: impl FnMut(f64)) {
+    // Outside and pointing away: no crossing, and no square root spent.
+    let f = ray.origin - sphere.center;
+    if ray.direction.dot(f) > 0.0 && f.dot(f) > sphere.radius * sphere.radius {
+        return;
+    }
+    if let Some((t0, t1)) = sphere::sphere_roots(ray, sphere) {
+        let t_min = sphere::sphere_t_min(ray, sphere);
+        for t in [t0, t1] {
+            if t > t_min && t < t_max {
+                crossing(t);
+            }
+        }
+    }
+}
+
+/// Every crossing of `ray` with a surface in `(0, t_max)`, found with a test that gives only
+/// the first hit: the first hit, then the first hit of the ray continued from where a ray
+/// leaving that hit starts ([`Spawning::spawn_origin`]), and so on, `most` crossings at the
+/// most (a line meets a sphere, an open cylinder or a cone at most twice).
+///
+/// ```text
+/// t1 = first(e, d, t_max);   e1 = spawn(p1, d);   t2 = (e1 − e) · d + first(e1, d, t_max − (e1 − e) · d);  ...
+/// ```
+/// `first(ray, t_max)` is the test: the first hit's `t` and its surface point. This is how
+/// a tracer whose tests find the first hit alone filters light through a glass ball: a
+/// start that is not past the surface finds the surface again at once.
+pub fn continued_crossings(
+    spawning: &impl Spawning,
+    ray: &Ray,
+    t_max: f64,
+    most: usize,
+    mut first: impl FnMut(&Ray, f64) -> Option<(f64, SurfacePoint)>,
+    mut crossing: impl FnMut(f64),
+) {
+    let mut segment = *ray;
+    let mut travelled = 0.0;
+    for _ in 0..most {
+        let Some((t, surface)) = first(&segment, t_max - travelled) else {
+            return;
+        };
+        crossing(travelled + t);
+        let origin = spawning.spawn_origin(&surface, ray.direction);
+        if !is_finite3(origin) {
+            return;
+        }
+        travelled = (origin - ray.origin).dot(ray.direction);
+        if travelled.is_nan() || travelled >= t_max {
+            return;
+        }
+        segment = Ray {
+            origin,
+            direction: ray.direction,
+        };
     }
 }

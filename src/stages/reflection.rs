@@ -25,6 +25,21 @@ pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
     r
 }
 
+/// The mirror direction, a unit a course may replace.
+pub trait Reflection {
+    /// The mirror direction of the incoming direction `d` about the unit normal `n`: the
+    /// pseudocode's "compute reflection direction R" (slide 12).
+    ///
+    /// ```text
+    /// Rs = d − 2 (d · n) n
+    /// ```
+    /// Reference: [`reflect`].
+    #[inline]
+    fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
+        reflect(d, n)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

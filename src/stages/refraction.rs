@@ -131,6 +131,47 @@ pub fn refract_naive(d: Vec3, n: Vec3, eta_r: f64) -> Option<Vec3> {
     Some(((eta_r * cos_i - cos_t) * n - eta_r * i).normalize())
 }
 
+/// Snell's law at a boundary, a unit a course may replace: the pseudocode's "compute
+/// refraction direction T" (slide 12), with every decision slides 25-26 make.
+pub trait Refraction {
+    /// The refracted direction of the incoming direction `d` at a surface whose unit
+    /// normal on its outside is `n`, for a ray in a medium of index `eta_i` going into one
+    /// of index `eta_t`; `None` on total internal reflection.
+    ///
+    /// ```text
+    /// n' = −n if d · n > 0, else n        (inside the object the normal is turned to face the ray)
+    /// ηr = ηi / ηt,   I = −d,   cos θi = n' · I
+    /// T = [ηr (n' · I) − √(1 − ηr² (1 − (n' · I)²))] n' − ηr I      (normalised)
+    /// total internal reflection when the square root is imaginary
+    /// ```
+    /// `eta_i` is the index of the medium the ray is in, `eta_t` of the one beyond the
+    /// surface (the tracer keeps the stack of media, [`MediumStack`]). Reference:
+    /// [`Snell::new`] then [`refract_with`] (the radicand computed once).
+    #[inline]
+    fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
+        let n = facing(d, n);
+        let snell = Snell::new(d, n, eta_i, eta_t);
+        refract_with(-d, n, snell.eta_r(), snell.cos_i, snell.radicand)
+    }
+}
+
+/// The normal `n` turned to face the incoming direction `d`: a ray that meets a surface
+/// from behind (`d · n > 0`) is inside the object, and Snell's law wants the normal on the
+/// ray's side.
+///
+/// ```text
+/// n = −n if d · n > 0
+/// ```
+#[inline]
+#[must_use]
+pub fn facing(d: Vec3, n: Vec3) -> Vec3 {
+    if d.dot(n) > 0.0 {
+        -n
+    } else {
+        n
+    }
+}
+
 /// The transparent objects a ray is inside, innermost last; each is a material index.
 ///
 /// At a boundary the ray leaves the medium it is in (the innermost one) and enters the

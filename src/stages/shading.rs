@@ -59,6 +59,55 @@ pub fn phong_highlight(specular: f64, shininess: f64, n: Vec3, l: Vec3, v: Vec3)
     }
 }
 
+/// What the local intensity of one light at a hit point depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightAtPoint {
+    /// `n`: unit normal, facing the incoming ray.
+    pub n: Vec3,
+    /// `L`: unit vector from the point towards the light.
+    pub l: Vec3,
+    /// `V`: unit vector from the point back towards the viewer (`−d`).
+    pub v: Vec3,
+    /// `Kd`: the diffuse coefficient.
+    pub kd: f64,
+    /// `Cd`: the surface's diffuse colour (the texel when textured).
+    pub color: Color,
+    /// `Ksp`: the weight of the Phong highlight.
+    pub specular: f64,
+    /// `α`: the Phong exponent (shininess).
+    pub shininess: f64,
+    /// `Sj · Ij`: the light's colour times what its shadow ray let through.
+    pub reaching: Color,
+}
+
+/// The local intensity, a unit a course may replace: the ambient term and each light's
+/// term (slide 8; the formulas are Phong's, this project's addition).
+pub trait Shading {
+    /// The ambient term of the local intensity.
+    ///
+    /// ```text
+    /// ambient = Ia · Kd · Cd
+    /// ```
+    /// Reference: [`ambient`].
+    #[inline]
+    fn ambient(&self, ia: Color, kd: f64, color: Color) -> Color {
+        ambient(ia, kd, color)
+    }
+
+    /// One light's term of the local intensity (addition: Phong 1975).
+    ///
+    /// ```text
+    /// Sj · Ij · (diffuse + highlight)
+    /// Sj · Ij · ( Kd · Cd · (n · L) + Ksp · (Rl · V)^α )
+    /// ```
+    /// Reference: [`diffuse`] and [`phong_highlight`].
+    #[inline]
+    fn light_intensity(&self, at: &LightAtPoint) -> Color {
+        let highlight = phong_highlight(at.specular, at.shininess, at.n, at.l, at.v);
+        at.reaching * (diffuse(at.kd, at.color, at.n.dot(at.l)) + Color::splat(highlight))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

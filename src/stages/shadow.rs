@@ -20,7 +20,7 @@ pub const SHADOW_REACH: f64 = 1.0 - 1e-9;
 /// d = L = normalize(light − origin),   t_max = |light − origin| · (1 − 10⁻⁹)
 /// ```
 /// `origin` is the hit point `p` moved off the surface towards the light, where the
-/// kernels start a secondary ray ([`crate::stages::kernels::Kernels::spawn_origin`]).
+/// kernels start a secondary ray ([`crate::stages::Spawning::spawn_origin`]).
 /// `None` if the origin is at the light: there is nothing in between.
 #[inline]
 #[must_use]
@@ -56,4 +56,50 @@ pub struct Transmission {
 #[must_use]
 pub fn faces_light(n: Vec3, l: Vec3) -> bool {
     n.dot(l) > 0.0
+}
+
+/// Shadow rays, a unit a course may replace (slides 22-24): whether a shadow ray is shot,
+/// where it goes, and how what it crosses filters the light.
+pub trait Shadows {
+    /// Whether a shadow ray is shot towards a light in direction `l` from a point with the
+    /// unit normal `n` facing the incoming ray (slide 24: not when the light is behind the
+    /// surface).
+    ///
+    /// ```text
+    /// shoot a shadow ray only if n · L > 0
+    /// ```
+    /// Reference: [`faces_light`].
+    #[inline]
+    fn shoots_shadow_ray(&self, n: Vec3, l: Vec3) -> bool {
+        faces_light(n, l)
+    }
+
+    /// The shadow ray from `origin` towards `light`, and the `t` where it stops (slide 23:
+    /// "we shoot a shadow ray from the point to every light source"). `origin` is where a
+    /// secondary ray leaving the hit point towards the light starts
+    /// ([`super::spawning::Spawning`]).
+    ///
+    /// ```text
+    /// d = L = normalize(light − origin),   t_max = |light − origin| · (1 − 10⁻⁹)
+    /// ```
+    /// `None` when the origin is at the light: nothing is in between, and the light reaches
+    /// the point whole. Reference: [`shadow_ray_from`].
+    #[inline]
+    fn shadow_ray(&self, origin: Vec3, light: &PointLight) -> Option<(Ray, f64)> {
+        shadow_ray_from(origin, light)
+    }
+
+    /// The share of the light that passes one crossing of a surface whose transmission
+    /// coefficient is `kt` (slide 24: "you can include partially transparent objects with
+    /// more computations").
+    ///
+    /// ```text
+    /// S = Π Kt over the surfaces crossed in (0, t_max);  S = 0 at the first opaque one
+    /// ```
+    /// (addition: this project's filter, which does not bend the shadow ray.) Reference:
+    /// `kt` itself.
+    #[inline]
+    fn shadow_filter(&self, kt: f64) -> f64 {
+        kt
+    }
 }

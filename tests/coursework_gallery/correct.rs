@@ -9,7 +9,7 @@ macro_rules! answer {
         pub mod $module {
             use whitted::coursework::prelude::*;
             /// The worked answer of the lesson.
-            pub struct Stages;
+            pub struct MyStages;
             include!($file);
         }
     };
@@ -30,7 +30,7 @@ pub mod placeholder {
             pub mod $module {
                 use whitted::coursework::prelude::*;
                 /// The placeholder of the template.
-                pub struct Stages;
+                pub struct MyStages;
                 include!($file);
             }
         };
@@ -67,7 +67,7 @@ pub mod placeholder {
 /// spheres, where `B²` and `4AC` cancel).
 pub struct NaiveQuadratic;
 
-impl Kernels for NaiveQuadratic {
+impl SphereIntersection for NaiveQuadratic {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
         let f = ray.origin - sphere.center;
         let a = ray.direction.dot(ray.direction);
@@ -84,11 +84,23 @@ impl Kernels for NaiveQuadratic {
     }
 }
 
+whitted::reference_stages!(
+    NaiveQuadratic: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// The polygon test with the unit normal, and each edge tested by which side of it the
 /// point lies on: `((pi+1 − pi) × (pt − pi)) · n ≥ 0`, the same half-planes.
 pub struct PolygonUnitNormal;
 
-impl Kernels for PolygonUnitNormal {
+impl PolygonIntersection for PolygonUnitNormal {
     fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
         let p = &polygon.vertices;
         let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
@@ -109,12 +121,25 @@ impl Kernels for PolygonUnitNormal {
     }
 }
 
+whitted::reference_stages!(
+    PolygonUnitNormal: Viewing,
+    SphereIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// Heckbert's form of the refracted direction: `T = ηr d + (ηr c1 − c2) n`,
 /// `c1 = −d · n`, `c2 = √(1 − ηr² (1 − c1²))`.
 pub struct Heckbert;
 
-impl Kernels for Heckbert {
+impl Refraction for Heckbert {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
+        let n = if d.dot(n) > 0.0 { -n } else { n };
         let eta = eta_i / eta_t;
         let c1 = -d.dot(n);
         let c2_squared = 1.0 - eta * eta * (1.0 - c1 * c1);
@@ -125,13 +150,27 @@ impl Kernels for Heckbert {
     }
 }
 
+whitted::reference_stages!(
+    Heckbert: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);
+
 /// pbrt-v4's form: `η = ηt / ηi`, `sin² θt = sin² θi / η²`, `T = −I/η + (cos θi / η − cos θt) n`.
 pub struct Pbrt;
 
-impl Kernels for Pbrt {
+impl Refraction for Pbrt {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
-        let eta = eta_t / eta_i;
+        // pbrt turns the normal to the ray's side; ηi is already the medium the ray is in.
         let wi = -d;
+        let n = if n.dot(wi) < 0.0 { -n } else { n };
+        let eta = eta_t / eta_i;
         let cos_i = n.dot(wi);
         let sin2_i = (1.0 - cos_i * cos_i).max(0.0);
         let sin2_t = sin2_i / (eta * eta);
@@ -143,11 +182,23 @@ impl Kernels for Pbrt {
     }
 }
 
+whitted::reference_stages!(
+    Pbrt: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);
+
 /// The local intensity with `Rl` from a reflection of `−L` and the power as repeated
 /// logarithms: the same numbers by another road.
 pub struct ShadingOtherwise;
 
-impl Kernels for ShadingOtherwise {
+impl Shading for ShadingOtherwise {
     fn ambient(&self, ia: Color, kd: f64, color: Color) -> Color {
         Color::new(ia.x * color.x, ia.y * color.y, ia.z * color.z) * kd
     }
@@ -169,34 +220,95 @@ impl Kernels for ShadingOtherwise {
     }
 }
 
-/// The textbook's shadow ray: one micrometre off the surface along the normal.
+whitted::reference_stages!(
+    ShadingOtherwise: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
+/// The textbook's offset: every secondary ray one micrometre off the surface along the
+/// normal, on the side it leaves on, and a test that takes any root `t > 0`.
 pub struct TextbookOffset;
 
-impl Kernels for TextbookOffset {
-    fn shoots_shadow_ray(&self, n: Vec3, l: Vec3) -> bool {
-        n.dot(l) > 0.0
+impl SphereIntersection for TextbookOffset {
+    fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
+        sphere::MyStages.intersect_sphere(ray, sphere, t_max)
     }
 
-    fn shadow_ray(
-        &self,
-        surface: &SurfacePoint,
-        lights: &[PointLight],
-        j: usize,
-    ) -> Option<(Ray, f64)> {
-        let n = surface.outward_normal;
-        let light = lights[j].position;
-        let side = (light - surface.point).dot(n).signum();
-        let origin = surface.point + 1e-6 * side * n;
-        let towards = light - origin;
-        let length = towards.length();
-        (length > 0.0).then(|| (Ray::new(origin, towards / length), length - 1e-6))
+    fn sphere_normal(&self, sphere: &Sphere, p: Vec3) -> Vec3 {
+        (p - sphere.center) / sphere.radius
     }
 }
+
+impl Spawning for TextbookOffset {
+    fn spawn_origin(&self, surface: &SurfacePoint, direction: Vec3) -> Vec3 {
+        let n = surface.outward_normal;
+        surface.point + 1e-6 * direction.dot(n).signum() * n
+    }
+}
+
+whitted::reference_stages!(
+    TextbookOffset: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
+/// The geometric sphere test (Haines, "Essential ray tracing algorithms"): the distance
+/// `tca` along the ray to the point nearest the centre, and the half chord `thc` from it.
+pub struct GeometricSphere;
+
+impl SphereIntersection for GeometricSphere {
+    fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
+        let length = ray.direction.length();
+        let d = ray.direction / length;
+        let oc = sphere.center - ray.origin;
+        let tca = oc.dot(d);
+        // The squared distance from the centre to the line, without cancellation.
+        let d2 = (oc - tca * d).length_squared();
+        let r2 = sphere.radius * sphere.radius;
+        if d2 > r2 {
+            return None;
+        }
+        let thc = (r2 - d2).sqrt();
+        let eps = 1e-9 * (oc.length() + sphere.radius);
+        [tca - thc, tca + thc]
+            .into_iter()
+            .map(|t| t / length)
+            .find(|&t| t > eps / length && t < t_max)
+    }
+
+    fn sphere_normal(&self, sphere: &Sphere, p: Vec3) -> Vec3 {
+        (p - sphere.center).normalize()
+    }
+}
+
+whitted::reference_stages!(
+    GeometricSphere: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
 
 /// The mirror direction as a matrix, `(I − 2 n nᵀ) d`, row by row.
 pub struct Householder;
 
-impl Kernels for Householder {
+impl Reflection for Householder {
     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
         let row = |i: usize| {
             let mut r = Vec3::ZERO;
@@ -209,10 +321,22 @@ impl Kernels for Householder {
     }
 }
 
+whitted::reference_stages!(
+    Householder: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Refraction,
+    Recursion
+);
+
 /// The sum with fused multiply-adds.
 pub struct FusedSum;
 
-impl Kernels for FusedSum {
+impl Recursion for FusedSum {
     fn combine(&self, il: Color, ks: f64, is: Color, kt: f64, it: Color) -> Color {
         let fused = |l: f64, s: f64, t: f64| kt.mul_add(t, ks.mul_add(s, l));
         Color::new(
@@ -222,3 +346,15 @@ impl Kernels for FusedSum {
         )
     }
 }
+
+whitted::reference_stages!(
+    FusedSum: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction
+);

@@ -24,59 +24,59 @@ macro_rules! dispatch {
     ($name:expr, |$k:ident| $body:expr) => {
         match $name {
             "answer sphere" => {
-                let $k = &correct::sphere::Stages;
+                let $k = &correct::sphere::MyStages;
                 $body
             }
             "answer polygon" => {
-                let $k = &correct::polygon::Stages;
+                let $k = &correct::polygon::MyStages;
                 $body
             }
             "answer shading" => {
-                let $k = &correct::shading::Stages;
+                let $k = &correct::shading::MyStages;
                 $body
             }
             "answer shadows" => {
-                let $k = &correct::shadows::Stages;
+                let $k = &correct::shadows::MyStages;
                 $body
             }
             "answer reflection" => {
-                let $k = &correct::reflection::Stages;
+                let $k = &correct::reflection::MyStages;
                 $body
             }
             "answer refraction" => {
-                let $k = &correct::refraction::Stages;
+                let $k = &correct::refraction::MyStages;
                 $body
             }
             "answer recursion" => {
-                let $k = &correct::recursion::Stages;
+                let $k = &correct::recursion::MyStages;
                 $body
             }
             "placeholder sphere" => {
-                let $k = &correct::placeholder::sphere::Stages;
+                let $k = &correct::placeholder::sphere::MyStages;
                 $body
             }
             "placeholder polygon" => {
-                let $k = &correct::placeholder::polygon::Stages;
+                let $k = &correct::placeholder::polygon::MyStages;
                 $body
             }
             "placeholder shading" => {
-                let $k = &correct::placeholder::shading::Stages;
+                let $k = &correct::placeholder::shading::MyStages;
                 $body
             }
             "placeholder shadows" => {
-                let $k = &correct::placeholder::shadows::Stages;
+                let $k = &correct::placeholder::shadows::MyStages;
                 $body
             }
             "placeholder reflection" => {
-                let $k = &correct::placeholder::reflection::Stages;
+                let $k = &correct::placeholder::reflection::MyStages;
                 $body
             }
             "placeholder refraction" => {
-                let $k = &correct::placeholder::refraction::Stages;
+                let $k = &correct::placeholder::refraction::MyStages;
                 $body
             }
             "placeholder recursion" => {
-                let $k = &correct::placeholder::recursion::Stages;
+                let $k = &correct::placeholder::recursion::MyStages;
                 $body
             }
             "naive quadratic" => {
@@ -99,8 +99,12 @@ macro_rules! dispatch {
                 let $k = &correct::ShadingOtherwise;
                 $body
             }
-            "textbook shadow offset" => {
+            "textbook offset" => {
                 let $k = &correct::TextbookOffset;
+                $body
+            }
+            "geometric sphere test" => {
+                let $k = &correct::GeometricSphere;
                 $body
             }
             "Householder reflection" => {
@@ -143,8 +147,20 @@ macro_rules! dispatch {
                 let $k = &wrong::NoOffset;
                 $body
             }
-            "wrong light" => {
-                let $k = &wrong::WrongLight;
+            "past the light" => {
+                let $k = &wrong::PastTheLight;
+                $body
+            }
+            "1 − Kt" => {
+                let $k = &wrong::OneMinusKt;
+                $body
+            }
+            "normal not turned" => {
+                let $k = &wrong::NormalNotTurned;
+                $body
+            }
+            "both by Ks" => {
+                let $k = &wrong::BothByKs;
                 $body
             }
             "always shoots" => {
@@ -229,7 +245,8 @@ fn students() -> Vec<Student> {
         s("Heckbert's refraction", Refraction, Full),
         s("pbrt's refraction", Refraction, Full),
         s("shading another way", Shading, Full),
-        s("textbook shadow offset", Shadows, Full),
+        s("textbook offset", Sphere, Full),
+        s("geometric sphere test", Sphere, Full),
         s("Householder reflection", Reflection, Full),
         s("fused sum", Recursion, Full),
         s(
@@ -296,24 +313,85 @@ fn students() -> Vec<Student> {
         ),
         s(
             "no offset",
-            Shadows,
-            Wrong(&[("the shadow ray", "origin", "1 of 3", "shadow acne")]),
+            Sphere,
+            Wrong(&[
+                (
+                    "the origin on the surface, rounded",
+                    "t",
+                    "1 of 3",
+                    "shadow acne",
+                ),
+                (
+                    "the spheres scene",
+                    "t",
+                    "viewing > shadow (light 0)",
+                    "shadow acne",
+                ),
+                (
+                    "the lesson's ball",
+                    "t",
+                    "viewing > shadow (light 0)",
+                    "shadow acne",
+                ),
+            ]),
         ),
         s(
-            "wrong light",
+            "past the light",
+            Shadows,
+            // No shipped scene has an object behind a light: only the unit cases see it.
+            Wrong(&[("the shadow ray", "t_max", "1 of 3", "goes past its light")]),
+        ),
+        s(
+            "1 − Kt",
             Shadows,
             Wrong(&[
                 (
-                    "three lights",
-                    "direction",
-                    "1 of 3",
-                    "towards light 0, not light 1",
+                    "what a surface lets through",
+                    "transmittance",
+                    "1 of 4",
+                    "(1 − Kt)",
                 ),
                 (
-                    "three lights, three shadows",
+                    "shadows through glass",
+                    "transmittance",
+                    "viewing > refraction > shadow (light 0)",
+                    "(1 − Kt)",
+                ),
+            ]),
+        ),
+        s(
+            "normal not turned",
+            Refraction,
+            Wrong(&[
+                (
+                    "glass to air",
                     "direction",
-                    "viewing > shadow (light 1)",
-                    "not light 1",
+                    "1 of 2",
+                    "turn it to face the ray",
+                ),
+                (
+                    "the lesson's glass ball",
+                    "direction",
+                    "viewing > refraction > refraction",
+                    "turn it to face the ray",
+                ),
+            ]),
+        ),
+        s(
+            "both by Ks",
+            Recursion,
+            Wrong(&[
+                (
+                    "the weights of the children",
+                    "weight",
+                    "1 of 3",
+                    "both branches weighted by Ks",
+                ),
+                (
+                    "mirrors and glass",
+                    "weight",
+                    "viewing > reflection > refraction",
+                    "both branches weighted by Ks",
                 ),
             ]),
         ),

@@ -21,25 +21,49 @@ fn roots(ray: &Ray, sphere: &Sphere) -> Option<(f64, f64)> {
 
 /// Takes the far root.
 pub struct FarRoot;
-impl Kernels for FarRoot {
+impl SphereIntersection for FarRoot {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
         let (_, far) = roots(ray, sphere)?;
         (far > 1e-4 && far < t_max).then_some(far)
     }
 }
 
+whitted::reference_stages!(
+    FarRoot: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// Takes the near root even when it is behind the ray.
 pub struct NegativeT;
-impl Kernels for NegativeT {
+impl SphereIntersection for NegativeT {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
         let (near, _) = roots(ray, sphere)?;
         (near < t_max).then_some(near)
     }
 }
 
+whitted::reference_stages!(
+    NegativeT: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// Leaves `A` out, as if every direction were unit.
 pub struct ForgotA;
-impl Kernels for ForgotA {
+impl SphereIntersection for ForgotA {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
         let f = ray.origin - sphere.center;
         let b = 2.0 * ray.direction.dot(f);
@@ -54,9 +78,21 @@ impl Kernels for ForgotA {
     }
 }
 
+whitted::reference_stages!(
+    ForgotA: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// The lecture's polygon test, with each edge's `qi` turned the wrong way (`edge × n`).
 pub struct EdgesReversed;
-impl Kernels for EdgesReversed {
+impl PolygonIntersection for EdgesReversed {
     fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
         let p = &polygon.vertices;
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -71,9 +107,21 @@ impl Kernels for EdgesReversed {
     }
 }
 
+whitted::reference_stages!(
+    EdgesReversed: Viewing,
+    SphereIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// Counts a point on an edge as outside (`> 0` for `≥ 0`).
 pub struct StrictEdges;
-impl Kernels for StrictEdges {
+impl PolygonIntersection for StrictEdges {
     fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
         let p = &polygon.vertices;
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -92,17 +140,41 @@ impl Kernels for StrictEdges {
     }
 }
 
+whitted::reference_stages!(
+    StrictEdges: Viewing,
+    SphereIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// Forgets the ambient term.
 pub struct NoAmbient;
-impl Kernels for NoAmbient {
+impl Shading for NoAmbient {
     fn ambient(&self, _ia: Color, _kd: f64, _color: Color) -> Color {
         Color::ZERO
     }
 }
 
+whitted::reference_stages!(
+    NoAmbient: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// Forgets that the light's colour and its shadow ray weigh each light's term.
 pub struct NoReaching;
-impl Kernels for NoReaching {
+impl Shading for NoReaching {
     fn light_intensity(&self, at: &LightAtPoint) -> Color {
         let n_dot_l = at.n.dot(at.l).max(0.0);
         let rl = 2.0 * at.n.dot(at.l) * at.n - at.l;
@@ -116,78 +188,179 @@ impl Kernels for NoReaching {
     }
 }
 
-/// A shadow ray from the hit point itself, towards the right light.
-fn towards(origin: Vec3, light: Vec3) -> Option<(Ray, f64)> {
-    let v = light - origin;
-    let length = v.length();
-    (length > 0.0).then(|| (Ray::new(origin, v / length), length * (1.0 - 1e-9)))
-}
+whitted::reference_stages!(
+    NoReaching: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
 
-/// No offset: the shadow ray starts on the surface (shadow acne).
+/// The lecture's test taking any root `t > 0`, and every secondary ray started on the hit
+/// point itself: a shadow ray meets the surface it starts on about half the time (shadow
+/// acne).
 pub struct NoOffset;
-impl Kernels for NoOffset {
-    fn shadow_ray(
-        &self,
-        surface: &SurfacePoint,
-        lights: &[PointLight],
-        j: usize,
-    ) -> Option<(Ray, f64)> {
-        towards(surface.point, lights[j].position)
+impl SphereIntersection for NoOffset {
+    fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
+        let (near, far) = roots(ray, sphere)?;
+        [near, far].into_iter().find(|&t| t > 0.0 && t < t_max)
+    }
+
+    fn sphere_normal(&self, sphere: &Sphere, p: Vec3) -> Vec3 {
+        (p - sphere.center) / sphere.radius
     }
 }
 
-/// Every shadow ray goes to the first light.
-pub struct WrongLight;
-impl Kernels for WrongLight {
-    fn shadow_ray(
-        &self,
-        surface: &SurfacePoint,
-        lights: &[PointLight],
-        _j: usize,
-    ) -> Option<(Ray, f64)> {
-        let n = surface.outward_normal;
-        let side = (lights[0].position - surface.point).dot(n).signum();
-        towards(surface.point + 1e-6 * side * n, lights[0].position)
+impl Spawning for NoOffset {
+    fn spawn_origin(&self, surface: &SurfacePoint, _direction: Vec3) -> Vec3 {
+        surface.point
     }
 }
+
+whitted::reference_stages!(
+    NoOffset: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
+/// A shadow ray that never stops: it goes on past its light, and what is behind the light
+/// shades the point.
+pub struct PastTheLight;
+impl Shadows for PastTheLight {
+    fn shadow_ray(&self, origin: Vec3, light: &PointLight) -> Option<(Ray, f64)> {
+        let v = light.position - origin;
+        (v.length() > 0.0).then(|| (Ray::new(origin, v / v.length()), f64::INFINITY))
+    }
+}
+
+whitted::reference_stages!(
+    PastTheLight: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
+/// Filters the light through a blocker by `1 − Kt`: opaque blockers let everything through,
+/// clear glass almost nothing.
+pub struct OneMinusKt;
+impl Shadows for OneMinusKt {
+    fn shadow_filter(&self, kt: f64) -> f64 {
+        1.0 - kt
+    }
+}
+
+whitted::reference_stages!(
+    OneMinusKt: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Reflection,
+    Refraction,
+    Recursion
+);
 
 /// Shoots a shadow ray to every light, also to those behind the surface: a departure from
 /// the lecture that changes no colour.
 pub struct AlwaysShoots;
-impl Kernels for AlwaysShoots {
+impl Shadows for AlwaysShoots {
     fn shoots_shadow_ray(&self, _n: Vec3, _l: Vec3) -> bool {
         true
     }
 }
 
+whitted::reference_stages!(
+    AlwaysShoots: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Reflection,
+    Refraction,
+    Recursion
+);
+
 /// The mirror direction with its sign flipped.
 pub struct ReflectionFlipped;
-impl Kernels for ReflectionFlipped {
+impl Reflection for ReflectionFlipped {
     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
         -(d - 2.0 * d.dot(n) * n)
     }
 }
 
+whitted::reference_stages!(
+    ReflectionFlipped: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Refraction,
+    Recursion
+);
+
 /// `ηr = ηt / ηi`, upside down.
 pub struct EtaInverted;
-impl Kernels for EtaInverted {
+impl Refraction for EtaInverted {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
         lecture_refract(d, n, eta_t / eta_i, false)
     }
 }
 
+whitted::reference_stages!(
+    EtaInverted: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);
+
 /// Takes the square root of `max(k, 0)`: total internal reflection never happens.
 pub struct TirIgnored;
-impl Kernels for TirIgnored {
+impl Refraction for TirIgnored {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
         lecture_refract(d, n, eta_i / eta_t, true)
     }
 }
 
+whitted::reference_stages!(
+    TirIgnored: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);
+
 /// Takes `I = d` instead of `I = −d`, the way back along the incoming ray.
 pub struct IncomingNotReversed;
-impl Kernels for IncomingNotReversed {
+impl Refraction for IncomingNotReversed {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
+        let n = if d.dot(n) > 0.0 { -n } else { n };
         let (i, eta) = (d, eta_i / eta_t);
         let cos_i = n.dot(i);
         let k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
@@ -195,7 +368,25 @@ impl Kernels for IncomingNotReversed {
     }
 }
 
+whitted::reference_stages!(
+    IncomingNotReversed: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);
+
+/// The lecture's refraction, the normal turned to face the ray first (unless `facing` is
+/// false: the normal as given).
 fn lecture_refract(d: Vec3, n: Vec3, eta: f64, ignore_tir: bool) -> Option<Vec3> {
+    lecture_refract_with(d, if d.dot(n) > 0.0 { -n } else { n }, eta, ignore_tir)
+}
+
+fn lecture_refract_with(d: Vec3, n: Vec3, eta: f64, ignore_tir: bool) -> Option<Vec3> {
     let i = -d;
     let cos_i = n.dot(i);
     let mut k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
@@ -208,26 +399,91 @@ fn lecture_refract(d: Vec3, n: Vec3, eta: f64, ignore_tir: bool) -> Option<Vec3>
     Some(((eta * cos_i - k.sqrt()) * n - eta * i).normalize())
 }
 
+/// Forgets to turn the normal inside the glass: leaving the object, the normal points the
+/// way the ray goes.
+pub struct NormalNotTurned;
+impl Refraction for NormalNotTurned {
+    fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
+        lecture_refract_with(d, n, eta_i / eta_t, false)
+    }
+}
+
+whitted::reference_stages!(
+    NormalNotTurned: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);
+
+/// Weighs both children by `Ks`: the refraction ray gets the reflection's weight.
+pub struct BothByKs;
+impl Recursion for BothByKs {
+    fn weights(&self, weight: f64, ks: f64, _kt: f64) -> (f64, f64) {
+        (weight * ks, weight * ks)
+    }
+}
+
+whitted::reference_stages!(
+    BothByKs: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction
+);
+
 /// Multiplies what should be added.
 pub struct WeightsMultiplied;
-impl Kernels for WeightsMultiplied {
+impl Recursion for WeightsMultiplied {
     fn combine(&self, il: Color, ks: f64, is: Color, kt: f64, it: Color) -> Color {
         il * (ks * is) * (kt * it)
     }
 }
 
+whitted::reference_stages!(
+    WeightsMultiplied: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction
+);
+
 /// Panics on the first ray it meets.
 pub struct Panics;
-impl Kernels for Panics {
+impl Reflection for Panics {
     fn reflect(&self, d: Vec3, _n: Vec3) -> Vec3 {
         let directions = [d];
         directions[directions.len() + usize::from(d.x.is_nan())]
     }
 }
 
+whitted::reference_stages!(
+    Panics: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Refraction,
+    Recursion
+);
+
 /// Never returns for a ray that grazes the surface.
 pub struct Loops;
-impl Kernels for Loops {
+impl Reflection for Loops {
     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
         let mut r = d - 2.0 * d.dot(n) * n;
         // "Improve" a grazing reflection until it is steep enough: it never is.
@@ -237,3 +493,15 @@ impl Kernels for Loops {
         r
     }
 }
+
+whitted::reference_stages!(
+    Loops: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Refraction,
+    Recursion
+);

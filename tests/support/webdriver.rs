@@ -178,7 +178,7 @@ impl Session<'_> {
                         Some(json!({"script": "return [document.body ? document.body.innerText.slice(0, 1500) : '',
                              JSON.stringify(window.whitted || null).slice(0, 1500)]", "args": []})),
                     )
-                    .unwrap_or_else(|e| Value::String(e));
+                    .unwrap_or_else(Value::String);
                 panic!(
                     "timed out after {timeout:?} waiting for {what}; last, {last}; the page shows {page}"
                 );

@@ -1,4 +1,4 @@
-impl Kernels for Stages {
+impl PolygonIntersection for MyStages {
     fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
         let p = &polygon.vertices;
         let (e, d) = (ray.origin, ray.direction);
@@ -24,3 +24,15 @@ impl Kernels for Stages {
         inside.then(|| ShapeHit::at(t))
     }
 }
+
+whitted::reference_stages!(
+    MyStages: Viewing,
+    SphereIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);

@@ -1,5 +1,7 @@
-impl Kernels for Stages {
+impl Refraction for MyStages {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
+        // Inside the object the normal points the way the ray goes: turn it to face the ray.
+        let n = if d.dot(n) > 0.0 { -n } else { n };
         let i = -d;
         let eta_r = eta_i / eta_t;
         let cos_i = n.dot(i);
@@ -12,3 +14,15 @@ impl Kernels for Stages {
         Some(t.normalize())
     }
 }
+
+whitted::reference_stages!(
+    MyStages: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Reflection,
+    Recursion
+);

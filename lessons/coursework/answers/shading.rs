@@ -1,4 +1,4 @@
-impl Kernels for Stages {
+impl Shading for MyStages {
     fn ambient(&self, ia: Color, kd: f64, color: Color) -> Color {
         ia * kd * color
     }
@@ -17,3 +17,15 @@ impl Kernels for Stages {
         at.reaching * (diffuse + Color::splat(highlight))
     }
 }
+
+whitted::reference_stages!(
+    MyStages: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);

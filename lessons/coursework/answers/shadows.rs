@@ -1,16 +1,10 @@
-impl Kernels for Stages {
+impl Shadows for MyStages {
     fn shoots_shadow_ray(&self, n: Vec3, l: Vec3) -> bool {
         n.dot(l) > 0.0
     }
 
-    fn shadow_ray(&self, surface: &SurfacePoint, lights: &[PointLight], j: usize) -> Option<(Ray, f64)> {
-        let light = lights[j].position;
-        let (p, n) = (surface.point, surface.outward_normal);
-        // Off the surface by twice the point's rounding error, on the light's side, so
-        // that the ray cannot hit the surface it starts on (no shadow acne).
-        let side = if (light - p).dot(n) >= 0.0 { 1.0 } else { -1.0 };
-        let origin = p + side * 2.0 * n.abs().dot(surface.error) * n;
-        let towards = light - origin;
+    fn shadow_ray(&self, origin: Vec3, light: &PointLight) -> Option<(Ray, f64)> {
+        let towards = light.position - origin;
         let distance = towards.length();
         if distance == 0.0 {
             return None;
@@ -18,4 +12,21 @@ impl Kernels for Stages {
         // Up to the light, not through it.
         Some((Ray::new(origin, towards / distance), distance * (1.0 - 1e-9)))
     }
+
+    fn shadow_filter(&self, kt: f64) -> f64 {
+        // A surface lets Kt of the light through: none when it is opaque.
+        kt
+    }
 }
+
+whitted::reference_stages!(
+    MyStages: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Reflection,
+    Refraction,
+    Recursion
+);

@@ -1,4 +1,4 @@
-impl Kernels for Stages {
+impl SphereIntersection for MyStages {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
         // The lecture's coefficients, written out by components (slide 15); b is B / 2.
         let (fx, fy, fz) = (
@@ -31,3 +31,24 @@ impl Kernels for Stages {
         (p - sphere.center) / sphere.radius
     }
 }
+
+impl Spawning for MyStages {
+    fn spawn_origin(&self, surface: &SurfacePoint, direction: Vec3) -> Vec3 {
+        // Off the surface by twice the point's rounding error, on the side the ray leaves
+        // on, so that it cannot meet the surface it starts on (no shadow acne).
+        let n = surface.outward_normal;
+        let side = if direction.dot(n) >= 0.0 { 1.0 } else { -1.0 };
+        surface.point + side * 2.0 * n.abs().dot(surface.error) * n
+    }
+}
+
+whitted::reference_stages!(
+    MyStages: Viewing,
+    PolygonIntersection,
+    ShapeIntersection,
+    Shading,
+    Shadows,
+    Reflection,
+    Refraction,
+    Recursion
+);

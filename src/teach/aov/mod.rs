@@ -275,7 +275,7 @@ pub fn render_view(tracer: &Tracer<'_>, kind: AovKind, options: RenderOptions) -
 
 /// The coding answer of lesson 13, compiled and run as a doctest so that it cannot rot.
 #[cfg(doctest)]
-#[doc = include_str!("../../lessons/answers/13-debugging-a-pixel.md")]
+#[doc = include_str!("../../../lessons/answers/13-debugging-a-pixel.md")]
 struct Answers13;
 
 #[cfg(test)]

@@ -97,6 +97,15 @@ pub const CATALOGUE: &[Formula] = &[
         function: "src/ground/ray.rs: Ray::at",
     },
     Formula {
+        id: "ray.spawn",
+        name: "where a secondary ray starts: just off the surface, on the side it leaves on",
+        text: "origin = p + offset · n,  the offset just past p's rounding error, on the side the ray leaves on",
+        tex: r"o = p + \delta\, n,\quad \delta > \text{the rounding error of } p",
+        source: Source::Addition("pbrt-v4's spawned ray origins (Pharr, Jakob and Humphreys, section 6.8.6)"),
+        lesson: "10-numerical-stability.md",
+        function: "src/stages/spawning.rs: Spawning::spawn_origin",
+    },
+    Formula {
         id: "sphere.quadratic",
         name: "the ray-sphere quadratic A t² + B t + C = 0, in the slide's components and as vectors",
         text: "A = xd² + yd² + zd² = d · d\nB = 2[xd(x0 − xc) + yd(y0 − yc) + zd(z0 − zc)] = 2 d · (e − c)\nC = (x0 − xc)² + (y0 − yc)² + (z0 − zc)² − R² = (e − c) · (e − c) − R²",
@@ -139,7 +148,7 @@ pub const CATALOGUE: &[Formula] = &[
         tex: r"n \leftarrow -n \text{ if } d \cdot n > 0",
         source: Source::Addition("face-forward normal, pbrt-v4 FaceForward"),
         lesson: "07-refraction.md",
-        function: "src/tracer/mod.rs: Pass::trace",
+        function: "src/stages/refraction.rs: facing",
     },
     Formula {
         id: "polygon.normal",
@@ -319,7 +328,7 @@ pub const CATALOGUE: &[Formula] = &[
         tex: r"S_j I_j \left(K_d C_d (n \cdot L) + K_{sp} (R_l \cdot V)^\alpha\right)",
         source: Source::Addition("Phong 1975"),
         lesson: "04-local-illumination.md",
-        function: "src/stages/kernels.rs: Kernels::light_intensity",
+        function: "src/stages/shading.rs: Shading::light_intensity",
     },
     Formula {
         id: "shading.local",
@@ -328,7 +337,7 @@ pub const CATALOGUE: &[Formula] = &[
         tex: r"I_l = I_a K_d C_d + \sum_j S_j I_j \left(K_d C_d (n \cdot L) + K_{sp} (R_l \cdot V)^\alpha\right)",
         source: Source::Addition("Phong 1975; slide 8 names Il but gives no formula"),
         lesson: "04-local-illumination.md",
-        function: "src/tracer/mod.rs: Pass::trace",
+        function: "src/tracer/pass.rs: Pass::local_intensity",
     },
     Formula {
         id: "shadow.facing",
@@ -346,7 +355,7 @@ pub const CATALOGUE: &[Formula] = &[
         tex: r"S = \prod K_t \text{ over the surfaces crossed};\ S = 0 \text{ at an opaque one}",
         source: Source::Addition("this project's; slide 24 leaves partially transparent objects open"),
         lesson: "05-shadows.md",
-        function: "src/stages/shadow.rs: transmittance",
+        function: "src/stages/shadow.rs: Shadows::shadow_filter",
     },
     Formula {
         id: "accel.list",
@@ -391,7 +400,7 @@ pub const CATALOGUE: &[Formula] = &[
         tex: r"w' = w\,K_s \text{ or } w\,K_t;\quad w' < \mathit{MinWeight} \Rightarrow \text{not traced}",
         source: slide(12),
         lesson: "08-recursion-and-the-ray-tree.md",
-        function: "src/tracer/mod.rs: Pass::cut",
+        function: "src/stages/recursion.rs: Recursion::weights",
     },
     Formula {
         id: "refraction.indices",
@@ -499,7 +508,7 @@ pub const CATALOGUE: &[Formula] = &[
         tex: r"\mathit{color} = I_l + K_s I_s + K_t I_t",
         source: slide(12),
         lesson: "08-recursion-and-the-ray-tree.md",
-        function: "src/tracer/mod.rs: Pass::trace",
+        function: "src/stages/recursion.rs: Recursion::combine",
     },
     Formula {
         id: "pixel.one",

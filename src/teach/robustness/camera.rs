@@ -10,7 +10,7 @@ use crate::ground::math::Vec3;
 use crate::ground::rng::Rng;
 use crate::scene::camera::Camera;
 use crate::stages::choice::KernelChoice;
-use crate::stages::kernels::Kernels;
+use crate::stages::Viewing;
 
 /// The exact `forward + u·right + v·up` of the camera's own (rounded) basis and of the
 /// rounded `u`, `v`, evaluated in double-double and rounded once to `f64`.

@@ -55,7 +55,7 @@ pub(super) fn check_t7(kernels: KernelChoice, effort: Effort) -> Tally {
             let ray = ray_through(origin, target);
             let hits = [&l, &notch]
                 .iter()
-                .filter(|shape| kernels.intersect(&shape, &ray, f64::INFINITY).is_some())
+                .filter(|shape| kernels.intersect(shape, &ray, f64::INFINITY).is_some())
                 .count();
             tally.record(hits >= 1);
         }

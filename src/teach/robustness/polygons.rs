@@ -13,8 +13,8 @@ use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
 use crate::stages::choice::KernelChoice;
-use crate::stages::intersection::Intersect;
 use crate::stages::kernels::Robust;
+use crate::stages::Stages;
 
 /// A grid of `n × n` convex quads, edge `h`, on a tilted plane through `origin`, with the
 /// inner vertices jittered within the plane. `quads[j][i]` is the quad at column `i`, row

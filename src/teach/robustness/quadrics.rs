@@ -10,8 +10,8 @@ use crate::ground::math::{permute, Vec3};
 use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
 use crate::stages::choice::KernelChoice;
-use crate::stages::intersection::Intersect;
 use crate::stages::kernels::Robust;
+use crate::stages::Stages;
 
 /// Q1's band around the silhouette, as a fraction of the radius: inside it either answer
 /// is right.

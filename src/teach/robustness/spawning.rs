@@ -13,8 +13,8 @@ use crate::ground::ray::Ray;
 use crate::ground::rng::Rng;
 use crate::scene::light::PointLight;
 use crate::stages::choice::KernelChoice;
-use crate::stages::intersection::Intersect;
 use crate::stages::kernels::Robust;
+use crate::stages::Stages;
 
 /// A sphere of radius `r` at a random place (up to 10⁵ from the origin), hit from outside
 /// by a ray from a random direction; returns the sphere and the surface point. `None`
