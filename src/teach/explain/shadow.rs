@@ -6,12 +6,21 @@ use crate::ground::math::Vec3;
 use crate::ground::ray::RayKind;
 use crate::record::raytree::{HitNode, RayNode};
 use crate::record::recorder::Outcome;
+use crate::scene::light::PointLight;
 
 use super::format::{num, values, vec3};
 use super::formulas::formula;
-use super::step::calc;
+use super::step::{calc, Calc};
 use super::walk::{At, Walker};
 use super::Stage;
+
+/// Slide 24 says nothing of the light that grazes the surface.
+const GRAZING_DEPARTURE: &str = "slide 24 skips the shadow ray when n · L is negative; at n · L = \
+    0 it is skipped too, as the light grazes the surface and adds nothing";
+
+/// Slide 24 leaves open how a shadow ray crosses a transparent surface.
+const FILTERED_DEPARTURE: &str = "the shadow ray is not bent by the transparent surfaces it \
+    crosses; each only filters it by its Kt (slide 24 leaves the computation open)";
 
 impl Walker<'_> {
     /// The shadow ray towards light `index` (`l` the unit vector to it, `nl` = `n · L`), or
@@ -26,43 +35,19 @@ impl Walker<'_> {
         l: Vec3,
         nl: f64,
     ) -> Option<f64> {
-        let scene = self.scene;
-        let light = &scene.lights[index];
-        let n = hit.normal;
-        let fl = formula("light.direction");
-        let facing = formula("shadow.facing");
-        let calcs = vec![
-            calc(
-                fl,
-                fl.text,
-                format!("({} − {}) / |…|", vec3(light.position), vec3(hit.point)),
-                vec3(l),
-                values(l),
-            ),
-            calc(
-                facing,
-                facing.line("n · L"),
-                format!("{} · {}", vec3(n), vec3(l)),
-                num(nl),
-                vec![nl],
-            ),
-        ];
+        let calcs = light_calcs(&self.scene.lights[index], hit, l, nl);
         if nl <= 0.0 {
             let step = self.push(
                 at,
                 Stage::Shadow,
-                Some(facing),
+                Some(formula("shadow.facing")),
                 format!("light {index}"),
                 calcs,
             );
             step.verdict =
                 Some("no shadow ray: n · L ≤ 0, the light is behind the surface".to_string());
             if nl == 0.0 {
-                step.departure = Some(
-                    "slide 24 skips the shadow ray when n · L is negative; at n · L = 0 it is \
-                     skipped too, as the light grazes the surface and adds nothing"
-                        .to_string(),
-                );
+                step.departure = Some(GRAZING_DEPARTURE.to_string());
             }
             return None;
         }
@@ -70,45 +55,9 @@ impl Walker<'_> {
             .children
             .iter()
             .find(|ch| ch.kind == RayKind::Shadow && ch.light == Some(index));
-        let mut departure = None;
-        let (s, verdict) = match shadow {
-            Some(sh) if sh.outcome == Outcome::EffectOff => {
-                (1.0, "shadows are off: no shadow ray, S = 1".to_string())
-            }
-            Some(sh) => {
-                let s = if sh.outcome == Outcome::Budget {
-                    0.0
-                } else {
-                    sh.transmittance.unwrap_or(1.0)
-                };
-                let what = match sh.outcome {
-                    Outcome::Blocked => format!(
-                        "blocked by \"{}\": S = 0",
-                        sh.blocker.as_deref().unwrap_or("?")
-                    ),
-                    Outcome::Filtered => {
-                        departure = Some(
-                            "the shadow ray is not bent by the transparent surfaces it crosses; \
-                             each only filters it by its Kt (slide 24 leaves the computation open)"
-                                .to_string(),
-                        );
-                        format!("filtered by transparent surfaces: S = Π Kt = {}", num(s))
-                    }
-                    Outcome::Budget => format!(
-                        "not traced: the pixel has traced its budget of max_rays_per_pixel = {} \
-                         rays (raise it with --max-rays-per-pixel); the light is left out, S = 0",
-                        self.scene.max_rays
-                    ),
-                    _ => "met nothing before the light: S = 1".to_string(),
-                };
-                let from = sh.origin;
-                let dir = sh.direction.unwrap_or(l);
-                (
-                    s,
-                    format!("from {} along {}: {what}", vec3(from), vec3(dir)),
-                )
-            }
-            None => (1.0, "S = 1".to_string()),
+        let (s, verdict, departure) = match shadow {
+            Some(sh) => self.shadow_ray(sh, l),
+            None => (1.0, "S = 1".to_string(), None),
         };
         let title = match shadow {
             Some(sh) => format!("light {index}: the shadow ray #{}", sh.id),
@@ -126,4 +75,69 @@ impl Walker<'_> {
         step.departure = departure;
         Some(s)
     }
+
+    /// What the traced shadow ray `sh` (towards `l`, unless it has its own direction) lets
+    /// through, `S`; the verdict saying where it went and what it met; and the departure
+    /// from the slides, if it crossed transparent surfaces.
+    fn shadow_ray(&self, sh: &RayNode, l: Vec3) -> (f64, String, Option<String>) {
+        if sh.outcome == Outcome::EffectOff {
+            return (
+                1.0,
+                "shadows are off: no shadow ray, S = 1".to_string(),
+                None,
+            );
+        }
+        let s = if sh.outcome == Outcome::Budget {
+            0.0
+        } else {
+            sh.transmittance.unwrap_or(1.0)
+        };
+        let mut departure = None;
+        let what = match sh.outcome {
+            Outcome::Blocked => format!(
+                "blocked by \"{}\": S = 0",
+                sh.blocker.as_deref().unwrap_or("?")
+            ),
+            Outcome::Filtered => {
+                departure = Some(FILTERED_DEPARTURE.to_string());
+                format!("filtered by transparent surfaces: S = Π Kt = {}", num(s))
+            }
+            Outcome::Budget => format!(
+                "not traced: the pixel has traced its budget of max_rays_per_pixel = {} \
+                 rays (raise it with --max-rays-per-pixel); the light is left out, S = 0",
+                self.scene.max_rays
+            ),
+            _ => "met nothing before the light: S = 1".to_string(),
+        };
+        let dir = sh.direction.unwrap_or(l);
+        let verdict = format!("from {} along {}: {what}", vec3(sh.origin), vec3(dir));
+        (s, verdict, departure)
+    }
+}
+
+/// The direction to `light` from the hit point and whether the surface faces it.
+///
+/// ```text
+/// L = (light − p) / |light − p|
+/// n · L ≤ 0: no shadow ray
+/// ```
+fn light_calcs(light: &PointLight, hit: &HitNode, l: Vec3, nl: f64) -> Vec<Calc> {
+    let fl = formula("light.direction");
+    let facing = formula("shadow.facing");
+    vec![
+        calc(
+            fl,
+            fl.text,
+            format!("({} − {}) / |…|", vec3(light.position), vec3(hit.point)),
+            vec3(l),
+            values(l),
+        ),
+        calc(
+            facing,
+            facing.line("n · L"),
+            format!("{} · {}", vec3(hit.normal), vec3(l)),
+            num(nl),
+            vec![nl],
+        ),
+    ]
 }
