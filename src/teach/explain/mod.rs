@@ -19,12 +19,13 @@
 //! [`to_markdown`] and [`to_json`] only print it.
 //!
 //! Each stage of `--stage` has its file, named after the stage: `camera`, `sphere`,
-//! `polygon` (with `crossings` for concave polygons and `triangle`), `cylinder` (cylinders
-//! and cones), `hit` (the closest hit they share), `texture`, `shading`, `shadow`,
-//! `reflection`, `refraction` and `sum`. `walk` visits the tree in the tracer's order and
-//! calls them; `step` holds the data they make, `focus` picks one ray or a depth, `format`
-//! how numbers are printed, `print` the printers, and `slides` the lecture's slide numbers
-//! and titles that every citation is checked against.
+//! `polygon` (with `plane` for the polygon's plane, where both polygon tests start,
+//! `crossings` for concave polygons and `triangle`), `cylinder` (cylinders and cones),
+//! `hit` (the closest hit they share), `texture`, `shading`, `shadow`, `reflection`,
+//! `refraction` and `sum`. `walk` visits the tree in the tracer's order and calls them;
+//! `step` holds the data they make, `focus` picks one ray or a depth, `format` how numbers
+//! are printed, `print` the printers, and `slides` the lecture's slide numbers and titles
+//! that every citation is checked against.
 
 mod camera;
 mod crossings;
@@ -35,6 +36,7 @@ pub mod formulas;
 mod hit;
 #[cfg(doctest)]
 mod lesson_answers;
+mod plane;
 mod polygon;
 mod print;
 mod reflection;
