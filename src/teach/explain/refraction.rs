@@ -3,14 +3,14 @@
 //! the ray is not traced (slides 25-26). Lesson `07-refraction.md` goes with it.
 
 use crate::ground::math::Vec3;
-use crate::record::raytree::RayNode;
+use crate::record::raytree::{RayNode, SnellNode};
 use crate::record::recorder::Outcome;
 use crate::scene::material::Material;
 use crate::stages::refraction::refraction_radicand;
 
 use super::format::{num, signed_term, values, vec3};
 use super::formulas::formula;
-use super::step::calc;
+use super::step::{calc, Calc};
 use super::walk::{At, Walker};
 use super::Stage;
 
@@ -37,6 +37,8 @@ impl Walker<'_> {
         }
     }
 
+    /// The step of `node`'s refraction ray `child`: its weight, then Snell's law and the
+    /// radicand that decides total internal reflection, and the direction if it is traced.
     pub(super) fn refraction_step(
         &mut self,
         node: &RayNode,
@@ -46,7 +48,6 @@ impl Walker<'_> {
     ) {
         let Some(hit) = &node.hit else { return };
         let d = node.direction.unwrap_or(Vec3::Z);
-        let n = hit.normal;
         let fw = formula("recursion.weight");
         let mut calcs = vec![calc(
             fw,
@@ -68,40 +69,9 @@ impl Walker<'_> {
         } else {
             "entering the object"
         };
-        let eta_r = snell.eta_i / snell.eta_t;
-        let i = -d;
-        let cos_i = n.dot(i);
-        let k = refraction_radicand(cos_i, eta_r);
-        let fe = formula("refraction.indices");
-        calcs.push(calc(
-            fe,
-            fe.text,
-            format!(
-                "{}, {}, {} / {}",
-                num(snell.eta_i),
-                num(snell.eta_t),
-                num(snell.eta_i),
-                signed_term(snell.eta_t)
-            ),
-            num(eta_r),
-            vec![snell.eta_i, snell.eta_t, eta_r],
-        ));
-        let fc = formula("refraction.cos_i");
-        calcs.push(calc(
-            fc,
-            fc.text,
-            format!("{} · {}", vec3(n), vec3(i)),
-            num(cos_i),
-            vec![cos_i],
-        ));
-        let fk = formula("refraction.radicand");
-        calcs.push(calc(
-            fk,
-            fk.text,
-            format!("1 − {}² (1 − {}²)", signed_term(eta_r), signed_term(cos_i)),
-            num(k),
-            vec![k],
-        ));
+        let bend = Bend::new(snell, hit.normal, -d);
+        calcs.extend(bend.calcs());
+        let k = bend.k;
         let mut note = (k != snell.radicand)
             .then(|| format!("the tracer's radicand: {}", num(snell.radicand)));
         let verdict = if child.outcome == Outcome::TotalInternalReflection {
@@ -112,41 +82,7 @@ impl Walker<'_> {
         } else if child.outcome.is_not_traced() {
             self.cut_reason(child, "Kt", material.kt, node.weight)
         } else {
-            let ft = formula("refraction.direction");
-            let t = ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).normalize();
-            calcs.push(calc(
-                ft,
-                ft.text,
-                format!(
-                    "[{}·{} − √{}] {} − {}·{}",
-                    num(eta_r),
-                    signed_term(cos_i),
-                    num(k),
-                    vec3(n),
-                    signed_term(eta_r),
-                    vec3(i)
-                ),
-                vec3(t),
-                values(t),
-            ));
-            let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
-            let cos_t = -t.dot(n);
-            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-            let (left, right) = (snell.eta_i * sin_i, snell.eta_t * sin_t);
-            let fs = formula("refraction.snell");
-            calcs.push(calc(
-                fs,
-                fs.text,
-                format!(
-                    "{} · {} = {} · {}",
-                    num(snell.eta_i),
-                    signed_term(sin_i),
-                    num(snell.eta_t),
-                    signed_term(sin_t)
-                ),
-                format!("{} = {}", num(left), num(right)),
-                vec![left, right],
-            ));
+            let t = bend.direction(&mut calcs);
             if let Some(traced) = child
                 .direction
                 .filter(|&traced| (traced - t).length() > 1e-12)
@@ -165,5 +101,126 @@ impl Walker<'_> {
         step.about = Some(child.id);
         step.verdict = Some(verdict);
         step.note = note;
+    }
+}
+
+/// A ray meeting a refracting surface, as Snell's law takes it.
+struct Bend {
+    /// The indices on either side, as the tracer recorded them.
+    snell: SnellNode,
+    /// The normal, facing the incoming ray.
+    n: Vec3,
+    /// The direction back along the incoming ray, `I = −d`.
+    i: Vec3,
+    /// `ηr = ηi / ηt`.
+    eta_r: f64,
+    /// `cos θi = n · I`.
+    cos_i: f64,
+    /// The radicand, negative on total internal reflection.
+    k: f64,
+}
+
+impl Bend {
+    /// The ray along `−i` meeting the surface of normal `n`.
+    ///
+    /// ```text
+    /// ηr = ηi / ηt,  cos θi = n · I,  k = 1 − ηr² (1 − cos² θi)
+    /// ```
+    fn new(snell: SnellNode, n: Vec3, i: Vec3) -> Self {
+        let eta_r = snell.eta_i / snell.eta_t;
+        let cos_i = n.dot(i);
+        Self {
+            snell,
+            n,
+            i,
+            eta_r,
+            cos_i,
+            k: refraction_radicand(cos_i, eta_r),
+        }
+    }
+
+    /// The calculations of the indices' ratio, the angle of incidence and the radicand.
+    fn calcs(&self) -> [Calc; 3] {
+        let (snell, eta_r, cos_i, k) = (&self.snell, self.eta_r, self.cos_i, self.k);
+        let fe = formula("refraction.indices");
+        let fc = formula("refraction.cos_i");
+        let fk = formula("refraction.radicand");
+        [
+            calc(
+                fe,
+                fe.text,
+                format!(
+                    "{}, {}, {} / {}",
+                    num(snell.eta_i),
+                    num(snell.eta_t),
+                    num(snell.eta_i),
+                    signed_term(snell.eta_t)
+                ),
+                num(eta_r),
+                vec![snell.eta_i, snell.eta_t, eta_r],
+            ),
+            calc(
+                fc,
+                fc.text,
+                format!("{} · {}", vec3(self.n), vec3(self.i)),
+                num(cos_i),
+                vec![cos_i],
+            ),
+            calc(
+                fk,
+                fk.text,
+                format!("1 − {}² (1 − {}²)", signed_term(eta_r), signed_term(cos_i)),
+                num(k),
+                vec![k],
+            ),
+        ]
+    }
+
+    /// The refracted direction `T` (for `k ≥ 0`), its calculation and Snell's law checked on
+    /// it added to `calcs`.
+    ///
+    /// ```text
+    /// T = [ηr (n · I) − √k] n − ηr I
+    /// ηi sin θi = ηt sin θt
+    /// ```
+    fn direction(&self, calcs: &mut Vec<Calc>) -> Vec3 {
+        let (snell, n, i) = (&self.snell, self.n, self.i);
+        let (eta_r, cos_i, k) = (self.eta_r, self.cos_i, self.k);
+        let ft = formula("refraction.direction");
+        let t = ((eta_r * cos_i - k.sqrt()) * n - eta_r * i).normalize();
+        calcs.push(calc(
+            ft,
+            ft.text,
+            format!(
+                "[{}·{} − √{}] {} − {}·{}",
+                num(eta_r),
+                signed_term(cos_i),
+                num(k),
+                vec3(n),
+                signed_term(eta_r),
+                vec3(i)
+            ),
+            vec3(t),
+            values(t),
+        ));
+        let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
+        let cos_t = -t.dot(n);
+        let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+        let (left, right) = (snell.eta_i * sin_i, snell.eta_t * sin_t);
+        let fs = formula("refraction.snell");
+        calcs.push(calc(
+            fs,
+            fs.text,
+            format!(
+                "{} · {} = {} · {}",
+                num(snell.eta_i),
+                signed_term(sin_i),
+                num(snell.eta_t),
+                signed_term(sin_t)
+            ),
+            format!("{} = {}", num(left), num(right)),
+            vec![left, right],
+        ));
+        t
     }
 }
