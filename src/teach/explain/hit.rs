@@ -3,13 +3,14 @@
 //! normal (slide 13; the sphere's normal from slide 16, the polygon's from slide 18, made
 //! unit), turned to face the ray. Lessons `02-ray-sphere-intersection.md` and `03-ray-polygon-intersection.md` go with it.
 
-use crate::geometry::Shape;
+use crate::geometry::{Shape, Sphere};
+use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
-use crate::record::raytree::RayNode;
+use crate::record::raytree::{HitNode, RayNode};
 
 use super::format::{num, signed_term, values, vec3};
 use super::formulas::formula;
-use super::step::calc;
+use super::step::{calc, Calc};
 use super::walk::{At, Walker};
 use super::Stage;
 
@@ -19,31 +20,13 @@ impl Walker<'_> {
         let Some(d) = node.direction else {
             return;
         };
-        let e = node.origin;
         let ray = Ray {
-            origin: e,
+            origin: node.origin,
             direction: d,
         };
-        for object in &self.scene.objects {
-            let traced = self.kernels.intersect(&object.shape, &ray, f64::INFINITY);
-            let name = &object.name;
-            match &object.shape {
-                Shape::Sphere(s) => self.sphere_test(at, name, &ray, s, traced.map(|h| h.t)),
-                Shape::Polygon(p) => self.polygon_test(at, name, &ray, p, traced.map(|h| h.t)),
-                Shape::Cylinder(c) => self.cylinder_test(at, name, &ray, c, traced.map(|h| h.t)),
-                Shape::Cone(c) => self.cone_test(at, name, &ray, c, traced.map(|h| h.t)),
-                Shape::Triangle(t) => self.triangle_test(at, name, &ray, t, traced.map(|h| h.t)),
-            }
-        }
+        self.test_each_object(at, &ray);
         let hit = node.hit.as_ref();
-        let any_sphere =
-            (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == Stage::Sphere);
-        let miss_stage = if any_sphere {
-            Stage::Sphere
-        } else {
-            Stage::Polygon
-        };
-        let stage = hit.map_or(miss_stage, |h| self.shape_stage(h.object_index));
+        let stage = self.closest_hit_stage(hit);
         let Some(h) = hit else {
             let verdict = format!(
                 "no object is hit: the ray returns the background {}",
@@ -53,6 +36,41 @@ impl Walker<'_> {
             step.verdict = Some(verdict);
             return;
         };
+        self.closest_hit(at, stage, &ray, h);
+    }
+
+    /// The test of `ray` with each object, in the stage of its shape.
+    fn test_each_object(&mut self, at: &At<'_>, ray: &Ray) {
+        for object in &self.scene.objects {
+            let traced = self.kernels.intersect(&object.shape, ray, f64::INFINITY);
+            let name = &object.name;
+            match &object.shape {
+                Shape::Sphere(s) => self.sphere_test(at, name, ray, s, traced.map(|h| h.t)),
+                Shape::Polygon(p) => self.polygon_test(at, name, ray, p, traced.map(|h| h.t)),
+                Shape::Cylinder(c) => self.cylinder_test(at, name, ray, c, traced.map(|h| h.t)),
+                Shape::Cone(c) => self.cone_test(at, name, ray, c, traced.map(|h| h.t)),
+                Shape::Triangle(t) => self.triangle_test(at, name, ray, t, traced.map(|h| h.t)),
+            }
+        }
+    }
+
+    /// The stage of the closest hit's step: the hit object's; for a miss, the sphere stage
+    /// if the scene has a sphere, else the polygon stage.
+    fn closest_hit_stage(&self, hit: Option<&HitNode>) -> Stage {
+        let any_sphere =
+            (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == Stage::Sphere);
+        let miss_stage = if any_sphere {
+            Stage::Sphere
+        } else {
+            Stage::Polygon
+        };
+        hit.map_or(miss_stage, |h| self.shape_stage(h.object_index))
+    }
+
+    /// The closest hit `h` of `ray`: its point, its normal, and the normal turned to face
+    /// the ray when the ray is inside the object.
+    fn closest_hit(&mut self, at: &At<'_>, stage: Stage, ray: &Ray, h: &HitNode) {
+        let (e, d) = (ray.origin, ray.direction);
         let point = e + h.t * d;
         let fp = formula("ray.point");
         let mut calcs = vec![calc(
@@ -69,45 +87,8 @@ impl Walker<'_> {
             )
         });
         let outward = if h.inside { -h.normal } else { h.normal };
-        match &self.scene.objects[h.object_index].shape {
-            Shape::Sphere(s) => {
-                let n = (h.point - s.center) / s.radius;
-                let f = formula("sphere.normal");
-                calcs.push(calc(
-                    f,
-                    f.text,
-                    format!(
-                        "(({} − {})/{}, ({} − {})/{}, ({} − {})/{})",
-                        num(h.point.x),
-                        signed_term(s.center.x),
-                        signed_term(s.radius),
-                        num(h.point.y),
-                        signed_term(s.center.y),
-                        signed_term(s.radius),
-                        num(h.point.z),
-                        signed_term(s.center.z),
-                        signed_term(s.radius)
-                    ),
-                    vec3(n),
-                    values(n),
-                ));
-            }
-            Shape::Polygon(p) => {
-                let np = p.lecture_normal();
-                let f = formula("polygon.unit_normal");
-                calcs.push(calc(
-                    f,
-                    f.text,
-                    format!("{} / {}", vec3(np), num(np.length())),
-                    vec3(outward),
-                    values(outward),
-                ));
-            }
-            Shape::Triangle(t) => calcs.extend(super::triangle::triangle_normal_calcs(t, h.point)),
-            shape @ (Shape::Cylinder(_) | Shape::Cone(_)) => {
-                calcs.extend(super::cylinder::axial_normal_calc(shape, h.point));
-            }
-        }
+        let shape = &self.scene.objects[h.object_index].shape;
+        calcs.extend(normal_calcs(shape, h.point, outward));
         if h.inside {
             let f = formula("hit.facing");
             calcs.push(calc(
@@ -141,4 +122,57 @@ impl Walker<'_> {
             Shape::Cone(_) => Stage::Cone,
         }
     }
+}
+
+/// The outward normal of `shape` at the hit point `p` (`outward`, as the tracer found it),
+/// by the shape's own formula.
+fn normal_calcs(shape: &Shape, p: Vec3, outward: Vec3) -> Vec<Calc> {
+    match shape {
+        Shape::Sphere(s) => vec![sphere_normal_calc(s, p)],
+        Shape::Polygon(poly) => {
+            let np = poly.lecture_normal();
+            let f = formula("polygon.unit_normal");
+            vec![calc(
+                f,
+                f.text,
+                format!("{} / {}", vec3(np), num(np.length())),
+                vec3(outward),
+                values(outward),
+            )]
+        }
+        Shape::Triangle(t) => super::triangle::triangle_normal_calcs(t, p),
+        shape @ (Shape::Cylinder(_) | Shape::Cone(_)) => {
+            super::cylinder::axial_normal_calc(shape, p)
+                .into_iter()
+                .collect()
+        }
+    }
+}
+
+/// The sphere's normal at `p`, in the slide's components.
+///
+/// ```text
+/// n = ((xi − xc)/R, (yi − yc)/R, (zi − zc)/R)
+/// ```
+fn sphere_normal_calc(s: &Sphere, p: Vec3) -> Calc {
+    let n = (p - s.center) / s.radius;
+    let f = formula("sphere.normal");
+    calc(
+        f,
+        f.text,
+        format!(
+            "(({} − {})/{}, ({} − {})/{}, ({} − {})/{})",
+            num(p.x),
+            signed_term(s.center.x),
+            signed_term(s.radius),
+            num(p.y),
+            signed_term(s.center.y),
+            signed_term(s.radius),
+            num(p.z),
+            signed_term(s.center.z),
+            signed_term(s.radius)
+        ),
+        vec3(n),
+        values(n),
+    )
 }
