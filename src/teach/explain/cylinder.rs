@@ -168,6 +168,8 @@ impl Walker<'_> {
         step.note = note;
     }
 
+    /// The ray-cone test with cone `name`, in the cone's frame: the quadratic, its roots
+    /// and which lie between the ends; `traced` is the tracer's `t`.
     pub(super) fn cone_test(
         &mut self,
         at: &At<'_>,
@@ -179,67 +181,8 @@ impl Walker<'_> {
         let frame = &cone.frame;
         let e = frame.to_local(ray.origin);
         let d = frame.direction_to_local(ray.direction);
-        let k = cone.slope();
-        let r_e = cone.base_radius - k * e.z;
         let (a, b, c) = cone_quadratic(e, d, cone);
-        let fq = formula("cone.quadratic");
-        let mut calcs = vec![
-            calc(
-                fq,
-                fq.line("k = "),
-                format!(
-                    "({} − {}) / {};   in the cone's frame e = {}, d = {}",
-                    num(cone.base_radius),
-                    num(cone.top_radius),
-                    num(cone.height),
-                    vec3(e),
-                    vec3(d)
-                ),
-                num(k),
-                vec![k],
-            ),
-            calc(
-                fq,
-                fq.line("A = "),
-                format!(
-                    "{}² + {}² − {}²·{}²",
-                    signed_term(d.x),
-                    signed_term(d.y),
-                    num(k),
-                    signed_term(d.z)
-                ),
-                num(a),
-                vec![a],
-            ),
-            calc(
-                fq,
-                fq.line("B = "),
-                format!(
-                    "2 ({}·{} + {}·{} + {}·{}·{})",
-                    signed_term(e.x),
-                    signed_term(d.x),
-                    signed_term(e.y),
-                    signed_term(d.y),
-                    num(k),
-                    signed_term(d.z),
-                    signed_term(r_e)
-                ),
-                num(b),
-                vec![b],
-            ),
-            calc(
-                fq,
-                fq.line("C = "),
-                format!(
-                    "{}² + {}² − {}²",
-                    signed_term(e.x),
-                    signed_term(e.y),
-                    signed_term(r_e)
-                ),
-                num(c),
-                vec![c],
-            ),
-        ];
+        let mut calcs = cone_calcs(cone, e, d, (a, b, c));
         let z = |t: f64| e.z + t * d.z;
         let froots = formula("cone.roots");
         let (verdict, note) =
@@ -247,13 +190,86 @@ impl Walker<'_> {
         let step = self.push(
             at,
             Stage::Cone,
-            Some(fq),
+            Some(formula("cone.quadratic")),
             format!("ray-cone test with \"{name}\""),
             calcs,
         );
         step.verdict = Some(verdict);
         step.note = note;
     }
+}
+
+/// The slope and the quadratic's coefficients `(a, b, c)` of the ray from `e` along `d`
+/// (both in the cone's frame) and `cone`.
+///
+/// ```text
+/// k = (rb − rt) / h
+/// A = dx² + dy² − k² dz²
+/// B = 2 (ex dx + ey dy + k dz (rb − k ez))
+/// C = ex² + ey² − (rb − k ez)²
+/// ```
+fn cone_calcs(cone: &Cone, e: Vec3, d: Vec3, (a, b, c): (f64, f64, f64)) -> Vec<Calc> {
+    let k = cone.slope();
+    // The radius at the height of the ray's origin.
+    let r_e = cone.base_radius - k * e.z;
+    let fq = formula("cone.quadratic");
+    vec![
+        calc(
+            fq,
+            fq.line("k = "),
+            format!(
+                "({} − {}) / {};   in the cone's frame e = {}, d = {}",
+                num(cone.base_radius),
+                num(cone.top_radius),
+                num(cone.height),
+                vec3(e),
+                vec3(d)
+            ),
+            num(k),
+            vec![k],
+        ),
+        calc(
+            fq,
+            fq.line("A = "),
+            format!(
+                "{}² + {}² − {}²·{}²",
+                signed_term(d.x),
+                signed_term(d.y),
+                num(k),
+                signed_term(d.z)
+            ),
+            num(a),
+            vec![a],
+        ),
+        calc(
+            fq,
+            fq.line("B = "),
+            format!(
+                "2 ({}·{} + {}·{} + {}·{}·{})",
+                signed_term(e.x),
+                signed_term(d.x),
+                signed_term(e.y),
+                signed_term(d.y),
+                num(k),
+                signed_term(d.z),
+                signed_term(r_e)
+            ),
+            num(b),
+            vec![b],
+        ),
+        calc(
+            fq,
+            fq.line("C = "),
+            format!(
+                "{}² + {}² − {}²",
+                signed_term(e.x),
+                signed_term(e.y),
+                signed_term(r_e)
+            ),
+            num(c),
+            vec![c],
+        ),
+    ]
 }
 
 /// The normal step of a cylinder's or cone's closest hit: `n` at the hit point `p`.
