@@ -121,6 +121,9 @@ pub fn category_color(i: usize) -> [f64; 3] {
 /// How one pixel's counts become a colour.
 type Painter = Box<dyn Fn(&PixelCounts) -> [f64; 3]>;
 
+/// A view's painter and what its legend shows: a colour scale or swatches.
+type View = (Painter, Option<Scale>, Vec<LegendEntry>);
+
 /// The view `kind` of a `width × height` image, row by row; `None` is a pixel not yet
 /// rendered (painted grey and left out of the legend).
 ///
@@ -135,81 +138,11 @@ pub fn paint(
     scene: &Scene,
 ) -> (Image, Legend) {
     assert_eq!(pixels.len(), width as usize * height as usize);
-    let known = || pixels.iter().flatten();
-    let (paint_one, scale, entries): (Painter, _, _) = match kind {
-        AovKind::Rays | AovKind::Tests => {
-            let max = known().map(|p| p.value(kind)).max().unwrap_or(0);
-            let max_at = pixels
-                .iter()
-                .position(|p| p.is_some_and(|p| p.value(kind) == max))
-                .map(|i| [i as u32 % width, i as u32 / width]);
-            let scale = Scale {
-                min: 0,
-                max,
-                stops: SCALE_STOPS.iter().copied().map(rgb8).collect(),
-                max_at,
-            };
-            let paint = move |p: &PixelCounts| {
-                if max == 0 {
-                    scale_color(0.0)
-                } else {
-                    scale_color(p.value(kind) as f64 / max as f64)
-                }
-            };
-            (Box::new(paint) as Painter, Some(scale), Vec::new())
-        }
-        AovKind::Depth => {
-            let max = known().map(|p| p.depth).max().unwrap_or(0).max(1);
-            let paint = move |p: &PixelCounts| {
-                scale_color(f64::from(p.depth.saturating_sub(1)) / f64::from((max - 1).max(1)))
-            };
-            let entries = (1..=max)
-                .map(|d| LegendEntry {
-                    label: format!("depth {d}"),
-                    color: rgb8(paint(&PixelCounts {
-                        depth: d,
-                        ..PixelCounts::default()
-                    })),
-                    pixels: known().filter(|p| p.depth == d).count() as u64,
-                })
-                .collect();
-            (Box::new(paint) as Painter, None, entries)
-        }
-        AovKind::Object => {
-            let paint = |p: &PixelCounts| p.object.map_or(NONE_COLOR, category_color);
-            let mut entries = vec![LegendEntry {
-                label: "background".into(),
-                color: rgb8(NONE_COLOR),
-                pixels: known().filter(|p| p.object.is_none()).count() as u64,
-            }];
-            entries.extend(scene.objects.iter().enumerate().map(|(i, o)| LegendEntry {
-                label: o.name.clone(),
-                color: rgb8(category_color(i)),
-                pixels: known().filter(|p| p.object == Some(i)).count() as u64,
-            }));
-            (Box::new(paint) as Painter, None, entries)
-        }
-        AovKind::Cuts => {
-            let paint = |p: &PixelCounts| match p.cuts.first() {
-                Some(cut) => CUT_COLORS[priority(cut)],
-                None => NONE_COLOR,
-            };
-            let mut entries: Vec<LegendEntry> = Cut::BY_PRIORITY
-                .iter()
-                .zip(CUT_COLORS)
-                .map(|(&cut, c)| LegendEntry {
-                    label: cut.label().into(),
-                    color: rgb8(c),
-                    pixels: known().filter(|p| p.cuts.contains(cut)).count() as u64,
-                })
-                .collect();
-            entries.push(LegendEntry {
-                label: "no cut".into(),
-                color: rgb8(NONE_COLOR),
-                pixels: known().filter(|p| p.cuts.first().is_none()).count() as u64,
-            });
-            (Box::new(paint) as Painter, None, entries)
-        }
+    let (paint_one, scale, entries) = match kind {
+        AovKind::Rays | AovKind::Tests => count_view(kind, pixels, width),
+        AovKind::Depth => depth_view(pixels),
+        AovKind::Object => object_view(pixels, scene),
+        AovKind::Cuts => cuts_view(pixels),
     };
     let image = Image {
         width,
@@ -226,6 +159,102 @@ pub fn paint(
         entries,
     };
     (image, legend)
+}
+
+/// The pixels rendered so far.
+fn known(pixels: &[Option<PixelCounts>]) -> impl Iterator<Item = &PixelCounts> {
+    pixels.iter().flatten()
+}
+
+/// A count (rays or tests, by `kind`) on the colour scale from 0 to the largest, and where
+/// the first pixel with the largest is, in an image `width` pixels wide.
+///
+/// ```text
+/// colour = scale(count / largest count)
+/// ```
+fn count_view(kind: AovKind, pixels: &[Option<PixelCounts>], width: u32) -> View {
+    let max = known(pixels).map(|p| p.value(kind)).max().unwrap_or(0);
+    let max_at = pixels
+        .iter()
+        .position(|p| p.is_some_and(|p| p.value(kind) == max))
+        .map(|i| [i as u32 % width, i as u32 / width]);
+    let scale = Scale {
+        min: 0,
+        max,
+        stops: SCALE_STOPS.iter().copied().map(rgb8).collect(),
+        max_at,
+    };
+    let paint = move |p: &PixelCounts| {
+        if max == 0 {
+            scale_color(0.0)
+        } else {
+            scale_color(p.value(kind) as f64 / max as f64)
+        }
+    };
+    (Box::new(paint), Some(scale), Vec::new())
+}
+
+/// The depth reached on the colour scale from 1 to the deepest, a swatch per depth.
+///
+/// ```text
+/// colour = scale((depth − 1) / (deepest − 1))
+/// ```
+fn depth_view(pixels: &[Option<PixelCounts>]) -> View {
+    let max = known(pixels).map(|p| p.depth).max().unwrap_or(0).max(1);
+    let paint = move |p: &PixelCounts| {
+        scale_color(f64::from(p.depth.saturating_sub(1)) / f64::from((max - 1).max(1)))
+    };
+    let entries = (1..=max)
+        .map(|d| LegendEntry {
+            label: format!("depth {d}"),
+            color: rgb8(paint(&PixelCounts {
+                depth: d,
+                ..PixelCounts::default()
+            })),
+            pixels: known(pixels).filter(|p| p.depth == d).count() as u64,
+        })
+        .collect();
+    (Box::new(paint), None, entries)
+}
+
+/// The object hit, a colour per object of `scene` and one for the background.
+fn object_view(pixels: &[Option<PixelCounts>], scene: &Scene) -> View {
+    let paint = |p: &PixelCounts| p.object.map_or(NONE_COLOR, category_color);
+    let mut entries = vec![LegendEntry {
+        label: "background".into(),
+        color: rgb8(NONE_COLOR),
+        pixels: known(pixels).filter(|p| p.object.is_none()).count() as u64,
+    }];
+    entries.extend(scene.objects.iter().enumerate().map(|(i, o)| LegendEntry {
+        label: o.name.clone(),
+        color: rgb8(category_color(i)),
+        pixels: known(pixels).filter(|p| p.object == Some(i)).count() as u64,
+    }));
+    (Box::new(paint), None, entries)
+}
+
+/// The first of a pixel's cuts in [`Cut::BY_PRIORITY`] order, a colour per cut; each
+/// cut's swatch counts every pixel that has it, painted in its colour or not.
+fn cuts_view(pixels: &[Option<PixelCounts>]) -> View {
+    let paint = |p: &PixelCounts| match p.cuts.first() {
+        Some(cut) => CUT_COLORS[priority(cut)],
+        None => NONE_COLOR,
+    };
+    let mut entries: Vec<LegendEntry> = Cut::BY_PRIORITY
+        .iter()
+        .zip(CUT_COLORS)
+        .map(|(&cut, c)| LegendEntry {
+            label: cut.label().into(),
+            color: rgb8(c),
+            pixels: known(pixels).filter(|p| p.cuts.contains(cut)).count() as u64,
+        })
+        .collect();
+    entries.push(LegendEntry {
+        label: "no cut".into(),
+        color: rgb8(NONE_COLOR),
+        pixels: known(pixels).filter(|p| p.cuts.first().is_none()).count() as u64,
+    });
+    (Box::new(paint), None, entries)
 }
 
 fn priority(cut: Cut) -> usize {
