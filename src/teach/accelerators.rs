@@ -168,8 +168,17 @@ pub fn plot_svg(c: &Comparison, times: bool) -> Result<String> {
 }
 
 #[cfg(feature = "cli")]
+/// What a panel plots of each row.
+type Value = fn(&Row) -> f64;
+
+#[cfg(feature = "cli")]
+/// A plotting error, as text.
+fn text(e: &dyn std::fmt::Display) -> String {
+    e.to_string()
+}
+
+#[cfg(feature = "cli")]
 fn draw(c: &Comparison, times: bool, svg: &mut String) -> std::result::Result<(), String> {
-    let text = |e: &dyn std::fmt::Display| e.to_string();
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| text(&e))?;
     let (title, body) = root.split_vertically(36);
@@ -184,7 +193,6 @@ fn draw(c: &Comparison, times: bool, svg: &mut String) -> std::result::Result<()
         ))
         .map_err(|e| text(&e))?;
     let (left, right) = body.split_horizontally(SIZE.0 / 2);
-    type Value = fn(&Row) -> f64;
     let second: (&str, Value) = if times {
         ("trace time, ms", |r: &Row| r.trace_s * 1e3)
     } else {
@@ -197,7 +205,28 @@ fn draw(c: &Comparison, times: bool, svg: &mut String) -> std::result::Result<()
         ("intersection tests per ray", Row::tests_per_ray, left),
         (second.0, second.1, right),
     ];
-    let objects = |r: &Row| r.objects.max(1) as f64;
+    for (label, value, panel) in panels {
+        draw_panel(c, &panel, label, value)?;
+    }
+    root.present().map_err(|e| text(&e))
+}
+
+#[cfg(feature = "cli")]
+/// How many objects a row's scene has, as the x axis counts them (at least 1, for the log
+/// scale).
+fn objects(r: &Row) -> f64 {
+    r.objects.max(1) as f64
+}
+
+#[cfg(feature = "cli")]
+/// One panel, `label`: each row's `value` against its number of objects, both on log
+/// scales, a line per accelerator and their legend.
+fn draw_panel<DB: DrawingBackend>(
+    c: &Comparison,
+    panel: &DrawingArea<DB, plotters::coord::Shift>,
+    label: &str,
+    value: Value,
+) -> std::result::Result<(), String> {
     let x_min = c
         .rows
         .iter()
@@ -206,64 +235,72 @@ fn draw(c: &Comparison, times: bool, svg: &mut String) -> std::result::Result<()
         .min(1e9)
         / 2.0;
     let x_max = c.rows.iter().map(objects).fold(1.0, f64::max) * 2.0;
-    for (label, value, panel) in panels {
-        let y_min = c
-            .rows
-            .iter()
-            .map(value)
-            .filter(|&v| v > 0.0)
-            .fold(f64::INFINITY, f64::min)
-            .clamp(1e-3, 1.0)
-            / 2.0;
-        let y_max = c.rows.iter().map(value).fold(1.0, f64::max) * 2.0;
-        let mut chart = ChartBuilder::on(&panel)
-            .caption(label, ("sans-serif", 16))
-            .margin(14)
-            .x_label_area_size(36)
-            .y_label_area_size(60)
-            .build_cartesian_2d((x_min..x_max).log_scale(), (y_min..y_max).log_scale())
-            .map_err(|e| text(&e))?;
-        chart
-            .configure_mesh()
-            // A log axis spanning less than two decades gets a light line per unit: too
-            // dense to read through, so only the labelled lines are drawn.
-            .light_line_style(TRANSPARENT)
-            .x_desc("objects")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y}"))
-            .draw()
-            .map_err(|e| text(&e))?;
-        for accel in AccelChoice::ALL {
-            let points: Vec<(f64, f64)> = c
-                .rows
-                .iter()
-                .filter(|r| r.build.accel == accel && value(r) > 0.0)
-                .map(|r| (objects(r), value(r)))
-                .collect();
-            if points.is_empty() {
-                continue;
-            }
-            let style = color(accel);
-            chart
-                .draw_series(LineSeries::new(points.clone(), style.stroke_width(2)))
-                .map_err(|e| text(&e))?
-                .label(format!("--accel {}", accel.name()))
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], style.stroke_width(2))
-                });
-            chart
-                .draw_series(points.iter().map(|&p| Circle::new(p, 4, style.filled())))
-                .map_err(|e| text(&e))?;
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| text(&e))?;
+    let y_min = c
+        .rows
+        .iter()
+        .map(value)
+        .filter(|&v| v > 0.0)
+        .fold(f64::INFINITY, f64::min)
+        .clamp(1e-3, 1.0)
+        / 2.0;
+    let y_max = c.rows.iter().map(value).fold(1.0, f64::max) * 2.0;
+    let mut chart = ChartBuilder::on(panel)
+        .caption(label, ("sans-serif", 16))
+        .margin(14)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d((x_min..x_max).log_scale(), (y_min..y_max).log_scale())
+        .map_err(|e| text(&e))?;
+    chart
+        .configure_mesh()
+        // A log axis spanning less than two decades gets a light line per unit: too
+        // dense to read through, so only the labelled lines are drawn.
+        .light_line_style(TRANSPARENT)
+        .x_desc("objects")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y}"))
+        .draw()
+        .map_err(|e| text(&e))?;
+    for accel in AccelChoice::ALL {
+        draw_line(&mut chart, c, accel, value)?;
     }
-    root.present().map_err(|e| text(&e))
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| text(&e))
+}
+
+#[cfg(feature = "cli")]
+/// The line and points of `accel`'s rows (those with a `value` to put on a log scale), and
+/// its entry in the legend.
+fn draw_line<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>,
+    c: &Comparison,
+    accel: AccelChoice,
+    value: Value,
+) -> std::result::Result<(), String> {
+    let points: Vec<(f64, f64)> = c
+        .rows
+        .iter()
+        .filter(|r| r.build.accel == accel && value(r) > 0.0)
+        .map(|r| (objects(r), value(r)))
+        .collect();
+    if points.is_empty() {
+        return Ok(());
+    }
+    let style = color(accel);
+    chart
+        .draw_series(LineSeries::new(points.clone(), style.stroke_width(2)))
+        .map_err(|e| text(&e))?
+        .label(format!("--accel {}", accel.name()))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style.stroke_width(2)));
+    chart
+        .draw_series(points.iter().map(|&p| Circle::new(p, 4, style.filled())))
+        .map_err(|e| text(&e))?;
+    Ok(())
 }
 
 #[cfg(test)]
