@@ -148,6 +148,37 @@ fn ms(seconds: f64) -> String {
 /// The table `whitted cost` prints.
 #[must_use]
 pub fn table_text(report: &CostReport) -> String {
+    let mut out = preamble(report);
+    let header = column_header();
+    for axis in Axis::ALL {
+        let rows = report.rows(axis);
+        if rows.is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "{}", axis.name());
+        let _ = writeln!(out, "{header}");
+        for m in rows {
+            let _ = writeln!(out, "{}", table_row(m));
+        }
+        if !report
+            .settings
+            .iter()
+            .any(|m| m.setting.axis == axis && m.cheapest)
+        {
+            let _ = writeln!(out, "  (no setting of this axis is within 1/255)");
+        }
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "* the cheapest setting of its axis within 1/255 of the reference (≤ 1% of pixels off by more than 1/255, fewest rays)"
+    );
+    out
+}
+
+/// The lines above the table: the scene, its own settings, the references and how the
+/// times were taken, then a blank line.
+fn preamble(report: &CostReport) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -173,7 +204,13 @@ pub fn table_text(report: &CostReport) -> String {
         report.repeat, report.threads
     );
     let _ = writeln!(out);
-    let header = format!(
+    out
+}
+
+/// The table's column names, printed above each axis's rows: counts, then errors, then
+/// times.
+fn column_header() -> String {
+    format!(
         "  {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>7} {:>7} {:>8} | {:>8} {:>4} {:>8}",
         "setting",
         "viewing",
@@ -190,54 +227,34 @@ pub fn table_text(report: &CostReport) -> String {
         "trace",
         "±",
         "whole"
-    );
-    for axis in Axis::ALL {
-        let rows = report.rows(axis);
-        if rows.is_empty() {
-            continue;
-        }
-        let _ = writeln!(out, "{}", axis.name());
-        let _ = writeln!(out, "{header}");
-        for m in rows {
-            let psnr = m
-                .error
-                .psnr_db
-                .map_or_else(|| "identical".to_string(), |p| format!("{p:.1}"));
-            let _ = writeln!(
-                out,
-                "{} {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9.3e} {:>9} {:>7.4} {:>6.2}% {:>8.1e} | {:>8} {:>3.0}% {:>8}",
-                if m.cheapest { "*" } else { " " },
-                m.setting.label,
-                m.rays.viewing,
-                m.rays.shadow,
-                m.rays.reflection,
-                m.rays.refraction,
-                m.terminated.max_depth,
-                m.terminated.below_min_weight,
-                m.error.rmse,
-                psnr,
-                m.error.max_difference,
-                100.0 * m.error.share_over_one_step,
-                m.own_max_difference,
-                ms(m.trace_s.median),
-                100.0 * m.trace_s.spread(),
-                ms(m.whole_s.median),
-            );
-        }
-        if !report
-            .settings
-            .iter()
-            .any(|m| m.setting.axis == axis && m.cheapest)
-        {
-            let _ = writeln!(out, "  (no setting of this axis is within 1/255)");
-        }
-    }
-    let _ = writeln!(out);
-    let _ = writeln!(
-        out,
-        "* the cheapest setting of its axis within 1/255 of the reference (≤ 1% of pixels off by more than 1/255, fewest rays)"
-    );
-    out
+    )
+}
+
+/// One setting's row of the table, starred when it is the cheapest of its axis.
+fn table_row(m: &Measurement) -> String {
+    let psnr = m
+        .error
+        .psnr_db
+        .map_or_else(|| "identical".to_string(), |p| format!("{p:.1}"));
+    format!(
+        "{} {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9.3e} {:>9} {:>7.4} {:>6.2}% {:>8.1e} | {:>8} {:>3.0}% {:>8}",
+        if m.cheapest { "*" } else { " " },
+        m.setting.label,
+        m.rays.viewing,
+        m.rays.shadow,
+        m.rays.reflection,
+        m.rays.refraction,
+        m.terminated.max_depth,
+        m.terminated.below_min_weight,
+        m.error.rmse,
+        psnr,
+        m.error.max_difference,
+        100.0 * m.error.share_over_one_step,
+        m.own_max_difference,
+        ms(m.trace_s.median),
+        100.0 * m.trace_s.spread(),
+        ms(m.whole_s.median),
+    )
 }
 
 /// A CSV field: as it is, or between double quotes (each quote doubled) when it holds a
