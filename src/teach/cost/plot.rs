@@ -2,6 +2,7 @@
 //! SVG backend; the Pareto front as a line, the cheapest setting within 1/255 ringed, each
 //! setting's label placed by [`super::layout`] where it covers no other text or point.
 
+use plotters::coord::combinators::WithKeyPoints;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -12,7 +13,7 @@ use super::axes::Axis;
 use super::layout::{decade_ticks, keep_end, place_labels, text_size, time_ticks, wrap};
 use super::layout::{Marker, Rect, Segment, TEXT_TOP};
 use super::metrics::{pareto_front, ONE_STEP};
-use super::report::CostReport;
+use super::report::{CostReport, Measurement};
 
 /// RMSE below this (including 0, identical) is drawn on the bottom edge.
 const FLOOR: f64 = 1e-7;
@@ -67,8 +68,12 @@ pub fn plot_svg(report: &CostReport) -> Result<String> {
 /// A drawing failure, as text.
 type Drawn = std::result::Result<(), String>;
 
+/// A plotting error, as the text of a [`Drawn`] failure.
+fn text(e: &dyn std::fmt::Display) -> String {
+    e.to_string()
+}
+
 fn draw(report: &CostReport, svg: &mut String) -> Drawn {
-    let text = |e: &dyn std::fmt::Display| e.to_string();
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| text(&e))?;
     let (title, body) = root.split_vertically(40);
@@ -108,6 +113,9 @@ fn draw(report: &CostReport, svg: &mut String) -> Drawn {
     root.present().map_err(|e| text(&e))
 }
 
+/// One panel's chart: trace time from 0 along x, RMSE on a log scale along y.
+type PanelChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<TimeAxis, WithKeyPoints<LogCoord<f64>>>>;
+
 /// One axis's panel: its settings at their time and RMSE, the 1/255 line, the front, the
 /// labels.
 fn draw_panel<DB: DrawingBackend>(
@@ -116,7 +124,6 @@ fn draw_panel<DB: DrawingBackend>(
     report: &CostReport,
     axis: Axis,
 ) -> Drawn {
-    let text = |e: &dyn std::fmt::Display| e.to_string();
     let rows = report.rows(axis);
     if rows.is_empty() {
         return Ok(());
@@ -126,6 +133,19 @@ fn draw_panel<DB: DrawingBackend>(
         .map(|m| (m.trace_s.median * 1e3, m.error.rmse.max(FLOOR)))
         .collect();
     let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.3 + 1e-3;
+    let mut chart = panel_chart(panel, axis, &points, x_max)?;
+    let front = draw_points(&mut chart, &rows, &points, x_max)?;
+    draw_labels(root, &chart, &rows, &points, &front, x_max)
+}
+
+/// The chart of `axis`'s panel, its axes and grid drawn: time from 0 to `x_max`, and
+/// RMSE from a quarter of the lowest of `points` (or of 1/255) to four times the highest.
+fn panel_chart<'a, DB: DrawingBackend>(
+    panel: &'a DrawingArea<DB, plotters::coord::Shift>,
+    axis: Axis,
+    points: &[(f64, f64)],
+    x_max: f64,
+) -> std::result::Result<PanelChart<'a, DB>, String> {
     let y_max = points.iter().map(|p| p.1).fold(ONE_STEP, f64::max) * 4.0;
     let y_min = (points.iter().map(|p| p.1).fold(ONE_STEP, f64::min) / 4.0).max(FLOOR / 2.0);
     // Labelled ticks at whole decades only: the range always holds 1e-3 and 1e-2 (it
@@ -157,14 +177,24 @@ fn draw_panel<DB: DrawingBackend>(
         .y_label_formatter(&|y| format!("{y:.0e}"))
         .draw()
         .map_err(|e| text(&e))?;
-    // The 1/255 line.
+    Ok(chart)
+}
+
+/// The 1/255 line, the Pareto front of `points`, each point (red on the front, blue off
+/// it) and a ring around the cheapest setting's; the front, for the labels to keep off.
+fn draw_points<DB: DrawingBackend>(
+    chart: &mut PanelChart<'_, DB>,
+    rows: &[&Measurement],
+    points: &[(f64, f64)],
+    x_max: f64,
+) -> std::result::Result<Vec<(f64, f64)>, String> {
     chart
         .draw_series(LineSeries::new(
             [(0.0, ONE_STEP), (x_max, ONE_STEP)],
             ShapeStyle::from(&RGBColor(0, 150, 60)).stroke_width(2),
         ))
         .map_err(|e| text(&e))?;
-    let front: Vec<(f64, f64)> = pareto_front(&points)
+    let front: Vec<(f64, f64)> = pareto_front(points)
         .into_iter()
         .map(|i| points[i])
         .collect();
@@ -183,12 +213,25 @@ fn draw_panel<DB: DrawingBackend>(
     chart
         .draw_series(
             rows.iter()
-                .zip(&points)
+                .zip(points)
                 .filter(|(m, _)| m.cheapest)
                 .map(|(_, &p)| Circle::new(p, RING, ShapeStyle::from(&BLACK).stroke_width(2))),
         )
         .map_err(|e| text(&e))?;
-    // The labels, in the root's pixels, inside the plotting area.
+    Ok(front)
+}
+
+/// Each setting's label, in the root's pixels inside the plotting area, where
+/// [`place_labels`] finds it covers no point, no other label, neither the `front` nor the
+/// 1/255 line; a grey line joins a label placed away to its point.
+fn draw_labels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &PanelChart<'_, DB>,
+    rows: &[&Measurement],
+    points: &[(f64, f64)],
+    front: &[(f64, f64)],
+    x_max: f64,
+) -> Drawn {
     let (xs, ys) = chart.plotting_area().get_pixel_range();
     let area = Rect {
         x0: xs.start + 2,
@@ -198,7 +241,7 @@ fn draw_panel<DB: DrawingBackend>(
     };
     let markers: Vec<Marker> = rows
         .iter()
-        .zip(&points)
+        .zip(points)
         .map(|(m, p)| Marker {
             at: chart.backend_coord(p),
             radius: if m.cheapest { RING + 1 } else { POINT },
