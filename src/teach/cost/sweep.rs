@@ -1,4 +1,4 @@
-//! The sweep's renders, that time and count each setting. [`super::sweep`] lists the
+//! The sweep's renders, that time and count each setting. [`super::sweep()`] lists the
 //! settings, one axis at a time from the scene's own; the run traces
 //! the picture at the scene's own settings, the two references, and then each setting once
 //! with ray counting on (for its picture and its rays) and `repeat` times with nothing
