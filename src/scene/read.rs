@@ -168,69 +168,100 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
     let syntax = (err.is_syntax() || err.is_eof()) && (json_path == "." || !well_formed());
     let first = text.trim_start();
     if !first.starts_with('{') && !first.is_empty() && well_formed() {
-        let (line, column) = spans::line_column(text, text.len() - first.len());
-        return Error::Syntax {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message: "a scene is a JSON object {...} (see scenes/README.md)".into(),
-            snippet: crate::ground::error::snippet(text, line, column, 1),
-        };
+        let message = "a scene is a JSON object {...} (see scenes/README.md)".into();
+        return syntax_at(path, text, text.len() - first.len(), message);
     }
     if raw.starts_with("missing field") && json_path == "." {
-        // A field the whole scene lacks: at the top-level object's opening brace, not at
-        // the end of the file where the parser noticed.
-        let offset = text.len() - text.trim_start().len();
-        let (line, column) = spans::line_column(text, offset);
-        let field = raw.split('`').nth(1).unwrap_or("?");
-        return Error::Syntax {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message: format!(
-                "{raw}: the scene has no \"{field}\"; add it to this object (see scenes/README.md)"
-            ),
-            snippet: crate::ground::error::snippet(text, line, column, 1),
-        };
+        return missing_scene_field(&raw, text, path);
     }
     if json_path == "." || (syntax && raw != "number out of range") {
-        // At the end of the file, point just past its last character.
-        let offset = if err.is_eof() {
-            text.trim_end().len()
-        } else if raw == "trailing comma" {
-            // The parser stops at the `}` or `]` after the comma; the comma is the mistake.
-            text.get(..parser_offset)
-                .and_then(|before| before.rfind(','))
-                .unwrap_or(parser_offset)
-        } else {
-            parser_offset
-        };
-        let (line, column) = spans::line_column(text, offset);
-        let doubled = text.get(offset..).is_some_and(|rest| rest.starts_with(','))
-            && text[..offset].trim_end().ends_with(',');
-        let message = if doubled {
-            "two commas in a row: remove one (or put the missing value between them)".to_string()
-        } else if text.trim().is_empty() {
-            "the file is empty; a scene is a JSON object (see scenes/README.md)".to_string()
-        } else if err.is_eof() {
-            format!("{raw}: the file ends before the JSON is complete (a missing `}}` or `]`?)")
-        } else if raw.starts_with("expected `,`") {
-            format!("{raw}: is a `,` missing before this?")
-        } else {
-            raw
-        };
-        return Error::Syntax {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message,
-            snippet: crate::ground::error::snippet(text, line, column, 1),
-        };
+        let offset = syntax_offset(err, &raw, text, parser_offset);
+        let message = syntax_message(err, raw, text, offset);
+        return syntax_at(path, text, offset, message);
     }
+    let (offset, length, message) = schema_place(raw, &json_path, text, parser_offset);
+    let (line, column) = spans::line_column(text, offset);
+    Error::Schema {
+        path: path.to_path_buf(),
+        line,
+        column,
+        json_path,
+        message,
+        snippet: crate::ground::error::snippet(text, line, column, length),
+    }
+}
+
+/// An [`Error::Syntax`] at byte `offset` of `text`, its snippet one character wide.
+fn syntax_at(path: &Path, text: &str, offset: usize, message: String) -> Error {
+    let (line, column) = spans::line_column(text, offset);
+    Error::Syntax {
+        path: path.to_path_buf(),
+        line,
+        column,
+        message,
+        snippet: crate::ground::error::snippet(text, line, column, 1),
+    }
+}
+
+/// A field the whole scene lacks (`raw` is serde's "missing field `camera`").
+fn missing_scene_field(raw: &str, text: &str, path: &Path) -> Error {
+    // At the top-level object's opening brace, not at the end of the file where the
+    // parser noticed.
+    let offset = text.len() - text.trim_start().len();
+    let field = raw.split('`').nth(1).unwrap_or("?");
+    let message = format!(
+        "{raw}: the scene has no \"{field}\"; add it to this object (see scenes/README.md)"
+    );
+    syntax_at(path, text, offset, message)
+}
+
+/// Where a syntax error is in the text: where the parser stopped, except at the end of
+/// the file and after a trailing comma.
+fn syntax_offset(err: &serde_json::Error, raw: &str, text: &str, parser_offset: usize) -> usize {
+    // At the end of the file, point just past its last character.
+    if err.is_eof() {
+        text.trim_end().len()
+    } else if raw == "trailing comma" {
+        // The parser stops at the `}` or `]` after the comma; the comma is the mistake.
+        text.get(..parser_offset)
+            .and_then(|before| before.rfind(','))
+            .unwrap_or(parser_offset)
+    } else {
+        parser_offset
+    }
+}
+
+/// What a syntax error at byte `offset` says: serde's words `raw`, or what is most likely
+/// wrong there (two commas in a row, an empty file, a file that ends too soon, a missing
+/// comma).
+fn syntax_message(err: &serde_json::Error, raw: String, text: &str, offset: usize) -> String {
+    let doubled = text.get(offset..).is_some_and(|rest| rest.starts_with(','))
+        && text[..offset].trim_end().ends_with(',');
+    if doubled {
+        "two commas in a row: remove one (or put the missing value between them)".to_string()
+    } else if text.trim().is_empty() {
+        "the file is empty; a scene is a JSON object (see scenes/README.md)".to_string()
+    } else if err.is_eof() {
+        format!("{raw}: the file ends before the JSON is complete (a missing `}}` or `]`?)")
+    } else if raw.starts_with("expected `,`") {
+        format!("{raw}: is a `,` missing before this?")
+    } else {
+        raw
+    }
+}
+
+/// Where a schema error is, in bytes, how many characters it covers, and what it says:
+/// at the value of `json_path` (or its closest ancestor), at the key of an unknown name.
+fn schema_place(
+    raw: String,
+    json_path: &str,
+    text: &str,
+    parser_offset: usize,
+) -> (usize, usize, String) {
     let spans = Spans::scan(text);
-    let span = spans.find(&json_path);
-    let (offset, length, message) = if raw == "number out of range" {
-        let value = spans.get(&json_path).map(|s| s.value.clone());
+    let span = spans.find(json_path);
+    if raw == "number out of range" {
+        let value = spans.get(json_path).map(|s| s.value.clone());
         let number = value
             .as_ref()
             .and_then(|v| text.get(v.clone()))
@@ -241,14 +272,7 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             format!("{number} is out of range: every number must be finite (at most about 1.8e308 in size)"),
         )
     } else if raw.starts_with("unknown field") || raw.starts_with("unknown variant") {
-        // The unknown name: a field's key, an enum's key inside the value, or a string.
-        let word = raw.split('`').nth(1).unwrap_or_default();
-        let at = spans
-            .get(&format!("{json_path}.{word}"))
-            .filter(|_| raw.starts_with("unknown variant"))
-            .or_else(|| spans.get(&json_path))
-            .and_then(|s| s.key.clone())
-            .or_else(|| span.map(|s| s.value.clone()));
+        let at = unknown_name(&raw, json_path, &spans);
         (
             at.as_ref().map_or(parser_offset, |r| r.start),
             at.as_ref().map_or(1, |r| char_len(text, r)),
@@ -273,16 +297,19 @@ fn describe(err: &serde_json::Error, json_path: String, text: &str, path: &Path)
             span.map_or(1, |s| char_len(text, &s.value)),
             message,
         )
-    };
-    let (line, column) = spans::line_column(text, offset);
-    Error::Schema {
-        path: path.to_path_buf(),
-        line,
-        column,
-        json_path,
-        message,
-        snippet: crate::ground::error::snippet(text, line, column, length),
     }
+}
+
+/// Where the unknown name of an "unknown field" or "unknown variant" error is: a field's
+/// key, an enum's key inside the value, or else the value (a string) at `json_path`.
+fn unknown_name(raw: &str, json_path: &str, spans: &Spans) -> Option<std::ops::Range<usize>> {
+    let word = raw.split('`').nth(1).unwrap_or_default();
+    spans
+        .get(&format!("{json_path}.{word}"))
+        .filter(|_| raw.starts_with("unknown variant"))
+        .or_else(|| spans.get(json_path))
+        .and_then(|s| s.key.clone())
+        .or_else(|| spans.find(json_path).map(|s| s.value.clone()))
 }
 
 /// "unknown field `radus`, expected `center` or `radius`" becomes "unknown field `radus`,
