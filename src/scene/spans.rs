@@ -94,74 +94,10 @@ impl Scanner<'_> {
         }
         let start = self.at;
         match self.peek()? {
-            b'{' => {
-                self.at += 1;
-                self.skip_space();
-                if self.peek()? == b'}' {
-                    self.at += 1;
-                } else {
-                    loop {
-                        self.skip_space();
-                        let key_start = self.at;
-                        self.string()?;
-                        let key_range = key_start..self.at;
-                        let name: String =
-                            serde_json::from_str(self.text.get(key_range.clone())?).ok()?;
-                        self.skip_space();
-                        if self.peek()? != b':' {
-                            return None;
-                        }
-                        self.at += 1;
-                        self.skip_space();
-                        self.value(join(&path, &name), Some(key_range), depth + 1)?;
-                        self.skip_space();
-                        match self.peek()? {
-                            b',' => self.at += 1,
-                            b'}' => {
-                                self.at += 1;
-                                break;
-                            }
-                            _ => return None,
-                        }
-                    }
-                }
-            }
-            b'[' => {
-                self.at += 1;
-                self.skip_space();
-                if self.peek()? == b']' {
-                    self.at += 1;
-                } else {
-                    let mut index = 0;
-                    loop {
-                        self.skip_space();
-                        self.value(format!("{path}[{index}]"), None, depth + 1)?;
-                        index += 1;
-                        self.skip_space();
-                        match self.peek()? {
-                            b',' => self.at += 1,
-                            b']' => {
-                                self.at += 1;
-                                break;
-                            }
-                            _ => return None,
-                        }
-                    }
-                }
-            }
+            b'{' => self.object(&path, depth)?,
+            b'[' => self.array(&path, depth)?,
             b'"' => self.string()?,
-            _ => {
-                // A number or a literal: everything up to the next delimiter.
-                while let Some(b) = self.peek() {
-                    if matches!(b, b',' | b'}' | b']' | b' ' | b'\t' | b'\n' | b'\r') {
-                        break;
-                    }
-                    self.at += 1;
-                }
-                if self.at == start {
-                    return None;
-                }
-            }
+            _ => self.literal()?,
         }
         // A repeated key keeps its first place: that is the one the parser reads first.
         self.spans.entry(path).or_insert(Span {
@@ -169,6 +105,79 @@ impl Scanner<'_> {
             value: start..self.at,
         });
         Some(())
+    }
+
+    /// Scans an object `{"key": value, ...}` at `self.at`, recording each member under
+    /// `path.key`.
+    fn object(&mut self, path: &str, depth: usize) -> Option<()> {
+        self.at += 1;
+        self.skip_space();
+        if self.peek()? == b'}' {
+            self.at += 1;
+            return Some(());
+        }
+        loop {
+            self.skip_space();
+            let key_start = self.at;
+            self.string()?;
+            let key_range = key_start..self.at;
+            let name: String = serde_json::from_str(self.text.get(key_range.clone())?).ok()?;
+            self.skip_space();
+            if self.peek()? != b':' {
+                return None;
+            }
+            self.at += 1;
+            self.skip_space();
+            self.value(join(path, &name), Some(key_range), depth + 1)?;
+            self.skip_space();
+            match self.peek()? {
+                b',' => self.at += 1,
+                b'}' => {
+                    self.at += 1;
+                    return Some(());
+                }
+                _ => return None,
+            }
+        }
+    }
+
+    /// Scans an array `[value, ...]` at `self.at`, recording each element under
+    /// `path[index]`.
+    fn array(&mut self, path: &str, depth: usize) -> Option<()> {
+        self.at += 1;
+        self.skip_space();
+        if self.peek()? == b']' {
+            self.at += 1;
+            return Some(());
+        }
+        let mut index = 0;
+        loop {
+            self.skip_space();
+            self.value(format!("{path}[{index}]"), None, depth + 1)?;
+            index += 1;
+            self.skip_space();
+            match self.peek()? {
+                b',' => self.at += 1,
+                b']' => {
+                    self.at += 1;
+                    return Some(());
+                }
+                _ => return None,
+            }
+        }
+    }
+
+    /// Skips a number or a literal (`true`, `null`): everything up to the next delimiter;
+    /// `None` if there is nothing before it.
+    fn literal(&mut self) -> Option<()> {
+        let start = self.at;
+        while let Some(b) = self.peek() {
+            if matches!(b, b',' | b'}' | b']' | b' ' | b'\t' | b'\n' | b'\r') {
+                break;
+            }
+            self.at += 1;
+        }
+        (self.at != start).then_some(())
     }
 
     /// Skips a string, quotes included.
