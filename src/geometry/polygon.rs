@@ -82,84 +82,11 @@ impl Polygon {
         uvs: Option<Vec<Vec2>>,
         allow_concave: bool,
     ) -> Result<Self, PolygonError> {
-        let n = vertices.len();
-        if n < 3 {
-            return Err(PolygonError::TooFewVertices(n));
-        }
-        if let Some(uvs) = &uvs {
-            if uvs.len() != n {
-                return Err(PolygonError::UvCount {
-                    vertices: n,
-                    uvs: uvs.len(),
-                });
-            }
-        }
-        for i in 0..n {
-            let before = (i + n - 1) % n;
-            if vertices[i] == vertices[before] {
-                let (index, same_as) = (i.max(before), i.min(before));
-                return Err(PolygonError::RepeatedVertex { index, same_as });
-            }
-        }
-        let centroid = vertices.iter().copied().sum::<Vec3>() / n as f64;
-        let extent = vertices
-            .iter()
-            .map(|v| (*v - centroid).length())
-            .fold(0.0, f64::max);
-        let twice_area_normal: Vec3 = (0..n)
-            .map(|i| (vertices[i] - centroid).cross(vertices[(i + 1) % n] - centroid))
-            .sum();
-        let twice_area = twice_area_normal.length();
-        // Written so that a NaN area is rejected too.
-        if twice_area.is_nan() || twice_area <= PLANARITY_TOLERANCE * extent * extent {
-            return Err(if is_on_one_line(&vertices, extent) {
-                PolygonError::Degenerate
-            } else {
-                PolygonError::SelfIntersecting
-            });
-        }
-        let normal = twice_area_normal / twice_area;
-        let limit = PLANARITY_TOLERANCE * extent;
-        // Planarity is judged against the lecture's plane, through p0 with normal
-        // (p1 − p0) × (p2 − p0), so the vertex named is the first one off it; when the first
-        // three vertices are (nearly) on one line, against the plane of best fit.
-        let lecture = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]);
-        let (origin, plane_normal) = if lecture.length() > PLANARITY_TOLERANCE * extent * extent {
-            (vertices[0], lecture.normalize())
-        } else {
-            (centroid, normal)
-        };
-        let off_plane = vertices
-            .iter()
-            .map(|v| (*v - origin).dot(plane_normal).abs())
-            .enumerate()
-            .find(|&(_, distance)| distance > limit);
-        if let Some((index, distance)) = off_plane {
-            return Err(PolygonError::NotPlanar {
-                index,
-                distance,
-                limit,
-            });
-        }
-        let mut convex = true;
-        for i in 0..n {
-            let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
-            let (e1, e2) = (b - a, c - b);
-            if e1.cross(e2).dot(normal) < -PLANARITY_TOLERANCE * e1.length() * e2.length() {
-                if !allow_concave {
-                    return Err(PolygonError::NotConvex((i + 1) % n));
-                }
-                convex = false;
-                break;
-            }
-        }
-        // Left turns everywhere still allow a star, whose outline winds round twice.
-        if convex && winds_more_than_once(&vertices, normal) {
-            if !allow_concave {
-                return Err(PolygonError::SelfIntersecting);
-            }
-            convex = false;
-        }
+        check_counts(&vertices, uvs.as_deref())?;
+        check_repeats(&vertices)?;
+        let (centroid, extent, normal) = newell_normal(&vertices)?;
+        check_planar(&vertices, centroid, extent, normal)?;
+        let convex = convexity(&vertices, normal, allow_concave)?;
         if !convex {
             if uvs.is_some() {
                 return Err(PolygonError::UvOnConcave);
@@ -201,6 +128,133 @@ impl Polygon {
     pub fn fan_len(&self) -> usize {
         self.vertices.len() - 2
     }
+}
+
+/// Checks that there are at least 3 vertices, and as many `uv` entries as vertices.
+fn check_counts(vertices: &[Vec3], uvs: Option<&[Vec2]>) -> Result<(), PolygonError> {
+    let n = vertices.len();
+    if n < 3 {
+        return Err(PolygonError::TooFewVertices(n));
+    }
+    if let Some(uvs) = uvs {
+        if uvs.len() != n {
+            return Err(PolygonError::UvCount {
+                vertices: n,
+                uvs: uvs.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that no vertex is the same point as the one before it (the last one's next is
+/// the first).
+fn check_repeats(vertices: &[Vec3]) -> Result<(), PolygonError> {
+    let n = vertices.len();
+    for i in 0..n {
+        let before = (i + n - 1) % n;
+        if vertices[i] == vertices[before] {
+            let (index, same_as) = (i.max(before), i.min(before));
+            return Err(PolygonError::RepeatedVertex { index, same_as });
+        }
+    }
+    Ok(())
+}
+
+/// The centroid `c` of the vertices, their extent (the largest distance from it) and the
+/// unit normal of Newell's method; an error when the area is too small for a normal (the
+/// vertices on one line, or an outline that crosses itself).
+///
+/// ```text
+/// c = Σ pi / N,   extent = max |pi − c|
+/// 2A n = Σ (pi − c) × (pi+1 − c),   n = 2A n / |2A n|
+/// ```
+fn newell_normal(vertices: &[Vec3]) -> Result<(Vec3, f64, Vec3), PolygonError> {
+    let n = vertices.len();
+    let centroid = vertices.iter().copied().sum::<Vec3>() / n as f64;
+    let extent = vertices
+        .iter()
+        .map(|v| (*v - centroid).length())
+        .fold(0.0, f64::max);
+    let twice_area_normal: Vec3 = (0..n)
+        .map(|i| (vertices[i] - centroid).cross(vertices[(i + 1) % n] - centroid))
+        .sum();
+    let twice_area = twice_area_normal.length();
+    // Written so that a NaN area is rejected too.
+    if twice_area.is_nan() || twice_area <= PLANARITY_TOLERANCE * extent * extent {
+        return Err(if is_on_one_line(vertices, extent) {
+            PolygonError::Degenerate
+        } else {
+            PolygonError::SelfIntersecting
+        });
+    }
+    Ok((centroid, extent, twice_area_normal / twice_area))
+}
+
+/// Checks that every vertex lies within [`PLANARITY_TOLERANCE`] of the polygon's size of
+/// its plane.
+///
+/// ```text
+/// |(pi − p0) · np| / |np| ≤ PLANARITY_TOLERANCE · extent
+/// ```
+fn check_planar(
+    vertices: &[Vec3],
+    centroid: Vec3,
+    extent: f64,
+    normal: Vec3,
+) -> Result<(), PolygonError> {
+    let limit = PLANARITY_TOLERANCE * extent;
+    // Planarity is judged against the lecture's plane, through p0 with normal
+    // (p1 − p0) × (p2 − p0), so the vertex named is the first one off it; when the first
+    // three vertices are (nearly) on one line, against the plane of best fit.
+    let lecture = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]);
+    let (origin, plane_normal) = if lecture.length() > PLANARITY_TOLERANCE * extent * extent {
+        (vertices[0], lecture.normalize())
+    } else {
+        (centroid, normal)
+    };
+    let off_plane = vertices
+        .iter()
+        .map(|v| (*v - origin).dot(plane_normal).abs())
+        .enumerate()
+        .find(|&(_, distance)| distance > limit);
+    if let Some((index, distance)) = off_plane {
+        return Err(PolygonError::NotPlanar {
+            index,
+            distance,
+            limit,
+        });
+    }
+    Ok(())
+}
+
+/// Whether the outline is convex: it turns left (counter-clockwise about `normal`) at
+/// every vertex and winds round once. A concave outline is an error unless
+/// `allow_concave`.
+///
+/// ```text
+/// left turn at pi+1:  ((pi+1 − pi) × (pi+2 − pi+1)) · n ≥ −PLANARITY_TOLERANCE |e1| |e2|
+/// ```
+fn convexity(vertices: &[Vec3], normal: Vec3, allow_concave: bool) -> Result<bool, PolygonError> {
+    let n = vertices.len();
+    for i in 0..n {
+        let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
+        let (e1, e2) = (b - a, c - b);
+        if e1.cross(e2).dot(normal) < -PLANARITY_TOLERANCE * e1.length() * e2.length() {
+            if !allow_concave {
+                return Err(PolygonError::NotConvex((i + 1) % n));
+            }
+            return Ok(false);
+        }
+    }
+    // Left turns everywhere still allow a star, whose outline winds round twice.
+    if winds_more_than_once(vertices, normal) {
+        if !allow_concave {
+            return Err(PolygonError::SelfIntersecting);
+        }
+        return Ok(false);
+    }
+    Ok(true)
 }
 
 /// True when the outline's turns add up to more than one full turn around `normal` (a
