@@ -9,17 +9,20 @@
 
 use std::fmt::Write;
 
-use crate::geometry::Shape;
-use crate::ground::math::Color;
+use crate::geometry::{Shape, Sphere};
+use crate::ground::math::{Color, Vec3};
 use crate::ground::ray::RayKind;
 use crate::record::raytree::PixelTree;
-use crate::scene::Scene;
+use crate::scene::{Object, Scene};
 
 use super::draw::{c, escape, kind_color, rgb, short};
 use super::labels::{stepped, Anchor, Labels};
 use super::plane::{polygon_section, ray_drawing, slice_plane, Plane, RayDrawing};
 use super::tree::Placed;
 use super::{MARGIN, SLICE};
+
+/// A point of the slice plane, in its coordinates (scene units along `across` and `up`).
+type PlanePoint = (f64, f64);
 
 /// A square window onto the slice plane: its centre and side in scene units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,10 +69,50 @@ pub(super) fn slice_views(
         .and_then(|s| s.direction)
         .unwrap_or(scene.camera.forward);
     let plane = slice_plane(scene, d);
+    let (all, mut near) = view_points(placed, scene, &plane);
+    let whole = Window::around(&all);
+    let drawings: Vec<RayDrawing> = placed
+        .iter()
+        .map(|p| ray_drawing(p, scene, &plane, 3.0 * whole.side))
+        .collect();
+    // Where a blocked shadow ray stops belongs to the close-up too.
+    near.extend(
+        drawings
+            .iter()
+            .filter_map(|d| d.mark.map(|(point, _)| point)),
+    );
+    slice_view(svg, scene, &plane, &drawings, whole, (x0, y0), "whole");
+    let mut used = SLICE;
+    if let Some(close) = close_up(&near, placed, &plane, whole) {
+        // Below the whole, or (when the slice is itself below a deep tree) beside it.
+        let (x1, y1, title_y) = if beside {
+            (x0 + SLICE + 2.0 * MARGIN, y0, y0 - 16.0)
+        } else {
+            (x0, y0 + SLICE + 44.0, y0 + SLICE + 34.0)
+        };
+        let _ = writeln!(
+            svg,
+            r##"<text x="{}" y="{}" font-size="13" font-weight="bold" fill="#111">Close-up of the hits (×{})</text>"##,
+            c(x1),
+            c(title_y),
+            short((whole.side / close.side * 10.0).round() / 10.0)
+        );
+        slice_view(svg, scene, &plane, &drawings, close, (x1, y1), "close");
+        used = y1 - y0 + SLICE;
+    }
+    svg.push_str("<style>.halo{paint-order:stroke;stroke:#ffffff;stroke-width:3px;stroke-linejoin:round}</style>\n");
+    used + 20.0
+}
 
-    // The whole: the eye, every ray's ends, every light.
+/// The points each view frames, in plane coordinates: for the whole, the eye, every ray's
+/// ends and every light; for the close-up, where the rays start and hit, leaving out the
+/// eye and the lights.
+fn view_points(
+    placed: &[Placed<'_>],
+    scene: &Scene,
+    plane: &Plane,
+) -> (Vec<PlanePoint>, Vec<PlanePoint>) {
     let mut all: Vec<(f64, f64)> = vec![(0.0, 0.0)];
-    // The close-up: where the rays hit and start, leaving out the eye and the lights.
     let mut near: Vec<(f64, f64)> = Vec::new();
     for p in placed {
         let node = p.node;
@@ -86,19 +129,18 @@ pub(super) fn slice_views(
     for light in &scene.lights {
         all.push(plane.project(light.position));
     }
-    let whole = Window::around(&all);
-    let drawings: Vec<RayDrawing> = placed
-        .iter()
-        .map(|p| ray_drawing(p, scene, &plane, 3.0 * whole.side))
-        .collect();
-    // Where a blocked shadow ray stops belongs to the close-up too.
-    near.extend(
-        drawings
-            .iter()
-            .filter_map(|d| d.mark.map(|(point, _)| point)),
-    );
-    slice_view(svg, scene, &plane, &drawings, whole, (x0, y0), "whole");
-    let mut used = SLICE;
+    (all, near)
+}
+
+/// The close-up's window: around the points of `near` crowded about the first hit, at
+/// least a twelfth of the whole; `None` when fewer than two points are crowded there or
+/// the close-up would show little more than the whole (0.6 of its side or more).
+fn close_up(
+    near: &[(f64, f64)],
+    placed: &[Placed<'_>],
+    plane: &Plane,
+    whole: Window,
+) -> Option<Window> {
     // A close-up as soon as something happens past the first hit (a shadow ray leaving it),
     // of the hits crowded around the first one.
     let first_hit = placed
@@ -106,37 +148,19 @@ pub(super) fn slice_views(
         .and_then(|p| p.node.hit.as_ref())
         .map(|h| plane.project(h.point));
     let near = match first_hit {
-        Some(first) => crowded(&near, first, whole.side / 100.0),
-        None => near,
+        Some(first) => crowded(near, first, whole.side / 100.0),
+        None => near.to_vec(),
     };
-    if near.len() >= 2 {
-        let mut close = Window::around(&near);
-        close.side = close.side.max(whole.side / 12.0);
-        if close.side < whole.side * 0.6 {
-            // Below the whole, or (when the slice is itself below a deep tree) beside it.
-            let (x1, y1, title_y) = if beside {
-                (x0 + SLICE + 2.0 * MARGIN, y0, y0 - 16.0)
-            } else {
-                (x0, y0 + SLICE + 44.0, y0 + SLICE + 34.0)
-            };
-            let _ = writeln!(
-                svg,
-                r##"<text x="{}" y="{}" font-size="13" font-weight="bold" fill="#111">Close-up of the hits (×{})</text>"##,
-                c(x1),
-                c(title_y),
-                short((whole.side / close.side * 10.0).round() / 10.0)
-            );
-            slice_view(svg, scene, &plane, &drawings, close, (x1, y1), "close");
-            used = y1 - y0 + SLICE;
-        }
+    if near.len() < 2 {
+        return None;
     }
-    svg.push_str("<style>.halo{paint-order:stroke;stroke:#ffffff;stroke-width:3px;stroke-linejoin:round}</style>\n");
-    used + 20.0
+    let mut close = Window::around(&near);
+    close.side = close.side.max(whole.side / 12.0);
+    (close.side < whole.side * 0.6).then_some(close)
 }
 
 /// One square view of the slice through `window`, drawn at `(x0, y0)`: the shapes and rays
 /// first, then their labels, placed so that none covers another.
-#[allow(clippy::too_many_lines)]
 fn slice_view(
     svg: &mut String,
     scene: &Scene,
@@ -146,15 +170,6 @@ fn slice_view(
     (x0, y0): (f64, f64),
     id: &str,
 ) {
-    let Window { cx, cy, side } = window;
-    let scale = SLICE / side;
-    let to_screen = |(x, y): (f64, f64)| {
-        (
-            x0 + SLICE / 2.0 + (x - cx) * scale,
-            y0 + SLICE / 2.0 - (y - cy) * scale,
-        )
-    };
-
     let _ = writeln!(
         svg,
         r##"<clipPath id="clip-{id}"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath>"##,
@@ -172,15 +187,82 @@ fn slice_view(
         c(SLICE)
     );
     let _ = writeln!(svg, r#"<g id="slice-{id}" clip-path="url(#clip-{id})">"#);
-    let mut labels = Labels::new((x0, y0, x0 + SLICE, y0 + SLICE));
-    // The labels, written after everything else so that they are on top.
-    let mut texts = String::new();
-    let mut text = |labels: &mut Labels,
-                    words: &str,
-                    (size, bold): (f64, bool),
-                    style: &str,
-                    places: Vec<(f64, f64, Anchor)>| {
-        if let Some((x, y, anchor)) = labels.place(words, size, bold, places) {
+    let mut view = View::new(window, (x0, y0));
+    // The eye and the lights are named first: they matter most and are few.
+    view.eye(svg);
+    let lights = view.lights(scene, plane);
+    // Objects: cross-sections first, so rays are drawn over them.
+    for object in &scene.objects {
+        view.object(svg, scene, plane, object);
+    }
+    for drawing in drawings {
+        view.ray(svg, drawing);
+    }
+    for drawing in drawings {
+        view.mark(svg, drawing);
+    }
+    for drawing in drawings {
+        view.ray_number(drawing);
+    }
+    svg.push_str(&lights);
+    svg.push_str(&view.texts);
+    let _ = writeln!(svg, "</g>");
+    let _ = writeln!(
+        svg,
+        r##"<text x="{}" y="{}" fill="#52525b">{} scene units across; up is the scene's y axis as seen in the plane.</text>"##,
+        c(x0),
+        c(y0 + SLICE + 16.0),
+        short(window.side)
+    );
+}
+
+/// One square view being drawn: where its window's plane coordinates go on the page, and
+/// its labels so far (their text is kept apart, to be written last, on top).
+struct View {
+    window: Window,
+    scale: f64,
+    corner: (f64, f64),
+    labels: Labels,
+    texts: String,
+}
+
+impl View {
+    /// A view of `window` with its top-left corner at `(x0, y0)`, no label placed yet.
+    fn new(window: Window, (x0, y0): (f64, f64)) -> Self {
+        Self {
+            window,
+            scale: SLICE / window.side,
+            corner: (x0, y0),
+            labels: Labels::new((x0, y0, x0 + SLICE, y0 + SLICE)),
+            texts: String::new(),
+        }
+    }
+
+    /// The page point of the plane point `(x, y)`: the window's centre at the view's
+    /// centre, the plane's up axis up the page.
+    ///
+    /// ```text
+    /// X = x0 + SLICE/2 + (x − cx)·scale,   Y = y0 + SLICE/2 − (y − cy)·scale
+    /// ```
+    fn to_screen(&self, (x, y): (f64, f64)) -> (f64, f64) {
+        let Window { cx, cy, .. } = self.window;
+        let (x0, y0) = self.corner;
+        (
+            x0 + SLICE / 2.0 + (x - cx) * self.scale,
+            y0 + SLICE / 2.0 - (y - cy) * self.scale,
+        )
+    }
+
+    /// Writes the label `words` at the first of `places` where it covers no other label,
+    /// or nowhere if none is free.
+    fn label(
+        &mut self,
+        words: &str,
+        (size, bold): (f64, bool),
+        style: &str,
+        places: Vec<(f64, f64, Anchor)>,
+    ) {
+        if let Some((x, y, anchor)) = self.labels.place(words, size, bold, places) {
             let size_attr = if size == 11.0 {
                 String::new()
             } else {
@@ -188,7 +270,7 @@ fn slice_view(
             };
             let weight = if bold { r#" font-weight="bold""# } else { "" };
             let _ = writeln!(
-                texts,
+                self.texts,
                 r#"<text x="{}" y="{}"{}{size_attr}{weight} {style} class="halo">{}</text>"#,
                 c(x),
                 c(y),
@@ -196,150 +278,175 @@ fn slice_view(
                 escape(words)
             );
         }
-    };
+    }
 
-    // The eye and the lights are named first: they matter most and are few.
-    let (ex, ey) = to_screen((0.0, 0.0));
-    let _ = writeln!(
-        svg,
-        r##"<path d="M{} {} l-12 -7 l0 14 z" fill="#1e3a8a"/>"##,
-        c(ex),
-        c(ey)
-    );
-    text(
-        &mut labels,
-        "eye",
-        (11.0, true),
-        r##"fill="#1e3a8a""##,
-        vec![
-            (ex - 12.0, ey + 20.0, Anchor::Start),
-            (ex - 12.0, ey - 11.0, Anchor::Start),
-            (ex - 16.0, ey + 4.0, Anchor::End),
-        ],
-    );
-    let mut lights = String::new();
-    for (index, light) in scene.lights.iter().enumerate() {
-        let (lx, ly) = to_screen(plane.project(light.position));
-        let off = plane.distance(light.position);
-        let note = if off.abs() > 1e-9 * side.max(1.0) {
-            format!("light {index} ({} off the plane)", short(off.abs()))
-        } else {
-            format!("light {index}")
-        };
+    /// The eye, an arrow head pointing along the viewing ray, and its label.
+    fn eye(&mut self, svg: &mut String) {
+        let (ex, ey) = self.to_screen((0.0, 0.0));
         let _ = writeln!(
-            lights,
-            r##"<circle cx="{}" cy="{}" r="7" fill="{}" stroke="#854d0e" stroke-width="1.5"/>"##,
-            c(lx),
-            c(ly),
-            rgb(light.color * 0.5 + Color::new(0.5, 0.45, 0.0)),
+            svg,
+            r##"<path d="M{} {} l-12 -7 l0 14 z" fill="#1e3a8a"/>"##,
+            c(ex),
+            c(ey)
         );
-        let places = stepped(lx + 10.0, ly + 4.0, Anchor::Start, 13.0, 6)
-            .chain(stepped(lx - 10.0, ly + 4.0, Anchor::End, 13.0, 6))
-            .collect();
-        text(
-            &mut labels,
-            &note,
-            (11.0, false),
-            r##"fill="#854d0e""##,
-            places,
+        self.label(
+            "eye",
+            (11.0, true),
+            r##"fill="#1e3a8a""##,
+            vec![
+                (ex - 12.0, ey + 20.0, Anchor::Start),
+                (ex - 12.0, ey - 11.0, Anchor::Start),
+                (ex - 16.0, ey + 4.0, Anchor::End),
+            ],
         );
     }
 
-    // Objects: cross-sections first, so rays are drawn over them.
-    for object in &scene.objects {
+    /// The lights' circles, returned to be drawn over the rays, and their labels (with
+    /// how far a light is off the plane).
+    fn lights(&mut self, scene: &Scene, plane: &Plane) -> String {
+        let mut lights = String::new();
+        for (index, light) in scene.lights.iter().enumerate() {
+            let (lx, ly) = self.to_screen(plane.project(light.position));
+            let off = plane.distance(light.position);
+            let note = if off.abs() > 1e-9 * self.window.side.max(1.0) {
+                format!("light {index} ({} off the plane)", short(off.abs()))
+            } else {
+                format!("light {index}")
+            };
+            let _ = writeln!(
+                lights,
+                r##"<circle cx="{}" cy="{}" r="7" fill="{}" stroke="#854d0e" stroke-width="1.5"/>"##,
+                c(lx),
+                c(ly),
+                rgb(light.color * 0.5 + Color::new(0.5, 0.45, 0.0)),
+            );
+            let places = stepped(lx + 10.0, ly + 4.0, Anchor::Start, 13.0, 6)
+                .chain(stepped(lx - 10.0, ly + 4.0, Anchor::End, 13.0, 6))
+                .collect();
+            self.label(&note, (11.0, false), r##"fill="#854d0e""##, places);
+        }
+        lights
+    }
+
+    /// The object's cross-section with the plane, tinted with its material, and its label.
+    fn object(&mut self, svg: &mut String, scene: &Scene, plane: &Plane, object: &Object) {
         let material = &scene.materials[object.material];
         let tint = if material.texture.is_some() {
             "#d4d4d8".to_string()
         } else {
             rgb(material.color * 0.6 + Color::splat(0.4))
         };
-        let name = escape(&object.name);
         match &object.shape {
-            Shape::Sphere(sphere) => {
-                let h = plane.distance(sphere.center);
-                let (sx, sy) = to_screen(plane.project(sphere.center));
-                let (r, words, style) = if h.abs() < sphere.radius {
-                    let r = (sphere.radius * sphere.radius - h * h).sqrt() * scale;
-                    let _ = writeln!(
-                        svg,
-                        r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle>"##,
-                        c(sx),
-                        c(sy),
-                        c(r),
-                    );
-                    (r, object.name.clone(), r##"fill="#3f3f46""##)
-                } else {
-                    let r = sphere.radius * scale;
-                    let _ = writeln!(
-                        svg,
-                        r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle>"##,
-                        c(sx),
-                        c(sy),
-                        c(r),
-                    );
-                    (
-                        r,
-                        format!("{} (off the plane)", object.name),
-                        r##"fill="#71717a""##,
-                    )
-                };
-                let places = stepped(sx, sy - r - 4.0, Anchor::Middle, -13.0, 3)
-                    .filter(|&(_, y, _)| y <= sy - r - 4.0)
-                    .chain(stepped(sx, sy + r + 14.0, Anchor::Middle, 13.0, 3))
-                    .chain([(sx, sy + 4.0, Anchor::Middle)])
-                    .collect();
-                text(&mut labels, &words, (11.0, false), style, places);
-            }
+            Shape::Sphere(sphere) => self.sphere(svg, plane, object, sphere, &tint),
             // Not drawn in the slice yet: the tube's section is an ellipse or two lines.
             Shape::Cylinder(_) | Shape::Cone(_) => {}
-            Shape::Polygon(_) | Shape::Triangle(_) => {
-                let vertices: &[crate::ground::math::Vec3] = match &object.shape {
-                    Shape::Triangle(triangle) => &triangle.vertices,
-                    Shape::Polygon(polygon) => &polygon.vertices,
-                    _ => &[],
-                };
-                if let Some((a, b)) = polygon_section(plane, vertices) {
-                    let (ax, ay) = to_screen(plane.project(a));
-                    let (bx, by) = to_screen(plane.project(b));
-                    let _ = writeln!(
-                        svg,
-                        r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{tint}" stroke-width="5" stroke-linecap="round"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#52525b" stroke-width="1"><title>{name}: cross-section</title></line>"##,
-                        c(ax),
-                        c(ay),
-                        c(bx),
-                        c(by),
-                        c(ax),
-                        c(ay),
-                        c(bx),
-                        c(by)
-                    );
-                    let places = along((ax, ay), (bx, by), x0, y0)
-                        .into_iter()
-                        .flat_map(|(lx, ly)| {
-                            [
-                                (lx + 4.0, ly - 4.0, Anchor::Start),
-                                (lx - 4.0, ly + 12.0, Anchor::End),
-                            ]
-                        })
-                        .collect();
-                    text(
-                        &mut labels,
-                        &object.name,
-                        (10.0, false),
-                        r##"fill="#71717a""##,
-                        places,
-                    );
-                }
+            Shape::Triangle(triangle) => {
+                self.section(svg, plane, object, &triangle.vertices, &tint);
+            }
+            Shape::Polygon(polygon) => {
+                self.section(svg, plane, object, &polygon.vertices, &tint);
             }
         }
     }
 
-    // Rays.
-    for drawing in drawings {
+    /// A sphere's circle of cross-section, or, when the plane misses it, its outline
+    /// projected and dashed; labelled above it, below it or at its centre.
+    ///
+    /// ```text
+    /// r = √(radius² − h²)   (h: the centre's distance from the plane)
+    /// ```
+    fn sphere(
+        &mut self,
+        svg: &mut String,
+        plane: &Plane,
+        object: &Object,
+        sphere: &Sphere,
+        tint: &str,
+    ) {
+        let name = escape(&object.name);
+        let h = plane.distance(sphere.center);
+        let (sx, sy) = self.to_screen(plane.project(sphere.center));
+        let (r, words, style) = if h.abs() < sphere.radius {
+            let r = (sphere.radius * sphere.radius - h * h).sqrt() * self.scale;
+            let _ = writeln!(
+                svg,
+                r##"<circle cx="{}" cy="{}" r="{}" fill="{tint}" fill-opacity="0.55" stroke="#52525b" stroke-width="1.2"><title>{name}: cross-section</title></circle>"##,
+                c(sx),
+                c(sy),
+                c(r),
+            );
+            (r, object.name.clone(), r##"fill="#3f3f46""##)
+        } else {
+            let r = sphere.radius * self.scale;
+            let _ = writeln!(
+                svg,
+                r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#a1a1aa" stroke-width="1" stroke-dasharray="4 3"><title>{name}: off the plane, projected</title></circle>"##,
+                c(sx),
+                c(sy),
+                c(r),
+            );
+            (
+                r,
+                format!("{} (off the plane)", object.name),
+                r##"fill="#71717a""##,
+            )
+        };
+        let places = stepped(sx, sy - r - 4.0, Anchor::Middle, -13.0, 3)
+            .filter(|&(_, y, _)| y <= sy - r - 4.0)
+            .chain(stepped(sx, sy + r + 14.0, Anchor::Middle, 13.0, 3))
+            .chain([(sx, sy + 4.0, Anchor::Middle)])
+            .collect();
+        self.label(&words, (11.0, false), style, places);
+    }
+
+    /// Where the plane cuts a polygon or a triangle: a thick tinted segment under a thin
+    /// one, labelled along it; nothing when the plane misses it.
+    fn section(
+        &mut self,
+        svg: &mut String,
+        plane: &Plane,
+        object: &Object,
+        vertices: &[Vec3],
+        tint: &str,
+    ) {
+        let Some((a, b)) = polygon_section(plane, vertices) else {
+            return;
+        };
+        let name = escape(&object.name);
+        let (ax, ay) = self.to_screen(plane.project(a));
+        let (bx, by) = self.to_screen(plane.project(b));
+        let _ = writeln!(
+            svg,
+            r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{tint}" stroke-width="5" stroke-linecap="round"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#52525b" stroke-width="1"><title>{name}: cross-section</title></line>"##,
+            c(ax),
+            c(ay),
+            c(bx),
+            c(by),
+            c(ax),
+            c(ay),
+            c(bx),
+            c(by)
+        );
+        let (x0, y0) = self.corner;
+        let places = along((ax, ay), (bx, by), x0, y0)
+            .into_iter()
+            .flat_map(|(lx, ly)| {
+                [
+                    (lx + 4.0, ly - 4.0, Anchor::Start),
+                    (lx - 4.0, ly + 12.0, Anchor::End),
+                ]
+            })
+            .collect();
+        self.label(&object.name, (10.0, false), r##"fill="#71717a""##, places);
+    }
+
+    /// A ray: the faint rest of a blocked shadow ray, its segment (grey and dashed when it
+    /// was not traced, with an arrow head otherwise) and the normal where it hits.
+    fn ray(&self, svg: &mut String, drawing: &RayDrawing) {
         let color = kind_color(drawing.kind);
         if let Some(beyond) = &drawing.beyond {
-            let (ax, ay) = to_screen(beyond.from);
-            let (bx, by) = to_screen(beyond.to);
+            let (ax, ay) = self.to_screen(beyond.from);
+            let (bx, by) = self.to_screen(beyond.to);
             let _ = writeln!(
                 svg,
                 r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{color}" stroke-width="1" stroke-opacity="0.45" stroke-dasharray="2 3"/>"#,
@@ -350,8 +457,8 @@ fn slice_view(
             );
         }
         if let Some(main) = &drawing.main {
-            let (ax, ay) = to_screen(main.from);
-            let (bx, by) = to_screen(main.to);
+            let (ax, ay) = self.to_screen(main.from);
+            let (bx, by) = self.to_screen(main.to);
             let (stroke, dash, marker) = if drawing.dashed {
                 ("#9ca3af", r#" stroke-dasharray="5 4""#, String::new())
             } else {
@@ -373,9 +480,9 @@ fn slice_view(
         }
         if let Some(((px, py), (nx, ny))) = drawing.hit {
             // The normal, a fixed fraction of the view long.
-            let length = 0.06 * side;
-            let (ax, ay) = to_screen((px, py));
-            let (bx, by) = to_screen((px + nx * length, py + ny * length));
+            let length = 0.06 * self.window.side;
+            let (ax, ay) = self.to_screen((px, py));
+            let (bx, by) = self.to_screen((px + nx * length, py + ny * length));
             let _ = writeln!(
                 svg,
                 r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#6b7280" stroke-width="1.2" marker-end="url(#arrow-normal)"/><circle cx="{}" cy="{}" r="2.6" fill="{color}"/>"##,
@@ -388,67 +495,51 @@ fn slice_view(
             );
         }
     }
-    // Where a branch stopped: a cross, and what happened.
-    for drawing in drawings {
-        if let Some(((mx, my), what)) = drawing.mark {
-            let (ax, ay) = to_screen((mx, my));
-            let _ = writeln!(
-                svg,
-                r##"<path d="M{} {} l8 8 m0 -8 l-8 8" stroke="#b91c1c" stroke-width="2"/>"##,
-                c(ax - 4.0),
-                c(ay - 4.0),
-            );
-            let words = format!("#{} {what}", drawing.id);
-            let places = stepped(ax + 7.0, ay + 14.0, Anchor::Start, 12.0, 3)
-                .chain(stepped(ax - 7.0, ay + 14.0, Anchor::End, 12.0, 3))
-                .chain(stepped(ax + 7.0, ay - 8.0, Anchor::Start, -12.0, 3))
-                .collect();
-            text(
-                &mut labels,
-                &words,
-                (10.0, false),
-                r##"fill="#b91c1c""##,
-                places,
-            );
-        }
+
+    /// Where a branch stopped: a cross, and what happened, labelled with the ray's number.
+    fn mark(&mut self, svg: &mut String, drawing: &RayDrawing) {
+        let Some(((mx, my), what)) = drawing.mark else {
+            return;
+        };
+        let (ax, ay) = self.to_screen((mx, my));
+        let _ = writeln!(
+            svg,
+            r##"<path d="M{} {} l8 8 m0 -8 l-8 8" stroke="#b91c1c" stroke-width="2"/>"##,
+            c(ax - 4.0),
+            c(ay - 4.0),
+        );
+        let words = format!("#{} {what}", drawing.id);
+        let places = stepped(ax + 7.0, ay + 14.0, Anchor::Start, 12.0, 3)
+            .chain(stepped(ax - 7.0, ay + 14.0, Anchor::End, 12.0, 3))
+            .chain(stepped(ax + 7.0, ay - 8.0, Anchor::Start, -12.0, 3))
+            .collect();
+        self.label(&words, (10.0, false), r##"fill="#b91c1c""##, places);
     }
-    // Ray numbers, at the visible middle of each ray or as near it as there is room.
-    for drawing in drawings {
+
+    /// The ray's number, at the visible middle of its segment or as near it as there is
+    /// room; none for a ray that was not traced.
+    fn ray_number(&mut self, drawing: &RayDrawing) {
         if drawing.dashed {
-            continue;
+            return;
         }
-        if let Some(main) = &drawing.main {
-            let a = to_screen(main.from);
-            let b = to_screen(main.to);
-            let places = along(a, b, x0, y0)
-                .into_iter()
-                .flat_map(|(lx, ly)| {
-                    [
-                        (lx + 3.0, ly - 3.0, Anchor::Start),
-                        (lx - 3.0, ly + 11.0, Anchor::End),
-                    ]
-                })
-                .collect();
-            let style = format!(r#"fill="{}""#, kind_color(drawing.kind));
-            text(
-                &mut labels,
-                &format!("#{}", drawing.id),
-                (10.0, true),
-                &style,
-                places,
-            );
-        }
+        let Some(main) = &drawing.main else {
+            return;
+        };
+        let a = self.to_screen(main.from);
+        let b = self.to_screen(main.to);
+        let (x0, y0) = self.corner;
+        let places = along(a, b, x0, y0)
+            .into_iter()
+            .flat_map(|(lx, ly)| {
+                [
+                    (lx + 3.0, ly - 3.0, Anchor::Start),
+                    (lx - 3.0, ly + 11.0, Anchor::End),
+                ]
+            })
+            .collect();
+        let style = format!(r#"fill="{}""#, kind_color(drawing.kind));
+        self.label(&format!("#{}", drawing.id), (10.0, true), &style, places);
     }
-    svg.push_str(&lights);
-    svg.push_str(&texts);
-    let _ = writeln!(svg, "</g>");
-    let _ = writeln!(
-        svg,
-        r##"<text x="{}" y="{}" fill="#52525b">{} scene units across; up is the scene's y axis as seen in the plane.</text>"##,
-        c(x0),
-        c(y0 + SLICE + 16.0),
-        short(side)
-    );
 }
 
 /// Places along the part of segment `a`–`b` inside the slice square at `(x0, y0)`: its
