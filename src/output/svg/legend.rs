@@ -30,6 +30,25 @@ pub(super) fn defs(svg: &mut String) {
 
 /// The title, the effects line and the legend, above both views.
 pub(super) fn header(svg: &mut String, tree: &PixelTree) {
+    title(svg, tree);
+    let effects = if tree.effects.is_empty() {
+        "none".to_string()
+    } else {
+        tree.effects.join(", ")
+    };
+    let _ = writeln!(
+        svg,
+        r##"<text x="{}" y="{}" fill="#444">effects: {}. A hit returns Il + Ks·(reflection) + Kt·(refraction); a shadow ray returns the light that reaches the point.</text>"##,
+        c(MARGIN),
+        c(MARGIN + 28.0),
+        escape(&effects)
+    );
+    legend(svg, MARGIN + 50.0);
+}
+
+/// The title: a swatch of the pixel's colour, then the pixel, its scene, its colour and
+/// how many viewing rays it is the mean of.
+fn title(svg: &mut String, tree: &PixelTree) {
     let samples = tree.samples.len();
     let title = format!(
         "Pixel ({}, {}) of {}: colour {}, the mean of {samples} viewing ray{}",
@@ -53,21 +72,12 @@ pub(super) fn header(svg: &mut String, tree: &PixelTree) {
         c(MARGIN + 11.0),
         escape(&title)
     );
-    let effects = if tree.effects.is_empty() {
-        "none".to_string()
-    } else {
-        tree.effects.join(", ")
-    };
-    let _ = writeln!(
-        svg,
-        r##"<text x="{}" y="{}" fill="#444">effects: {}. A hit returns Il + Ks·(reflection) + Kt·(refraction); a shadow ray returns the light that reaches the point.</text>"##,
-        c(MARGIN),
-        c(MARGIN + 28.0),
-        escape(&effects)
-    );
-    // Legend: one swatch per kind, then the line styles.
+}
+
+/// The legend on the line at `y`: one swatch per kind of ray, then the line styles and
+/// the light; below it, how to read the scene slice.
+fn legend(svg: &mut String, y: f64) {
     let mut x = MARGIN;
-    let y = MARGIN + 50.0;
     for kind in RayKind::ALL {
         let _ = writeln!(
             svg,
@@ -83,6 +93,24 @@ pub(super) fn header(svg: &mut String, tree: &PixelTree) {
         );
         x += 120.0;
     }
+    line_styles(svg, x, y);
+    let _ = writeln!(
+        svg,
+        r##"<text x="{}" y="{}" fill="#444">Scene slice: filled shapes are cross-sections in the plane; dashed circles are spheres off the plane, projected.</text>"##,
+        c(MARGIN),
+        c(y + 22.0)
+    );
+    let _ = writeln!(
+        svg,
+        r##"<text x="{}" y="{}" fill="#444">Rays that leave the plane (shadow rays to off-plane lights, reflections) are drawn projected onto it. #n is the same ray in both views; the small square is the colour it returns.</text>"##,
+        c(MARGIN),
+        c(y + 37.0)
+    );
+}
+
+/// The rest of the legend's line, from `x`: the dashed line of a branch not traced, the
+/// normal at a hit, and a light.
+fn line_styles(svg: &mut String, mut x: f64, y: f64) {
     let _ = writeln!(
         svg,
         r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#9ca3af" stroke-width="2" stroke-dasharray="5 4"/><text x="{}" y="{}">not traced (the box says why)</text>"##,
@@ -112,17 +140,5 @@ pub(super) fn header(svg: &mut String, tree: &PixelTree) {
         c(y),
         c(x + 20.0),
         c(y + 4.0)
-    );
-    let _ = writeln!(
-        svg,
-        r##"<text x="{}" y="{}" fill="#444">Scene slice: filled shapes are cross-sections in the plane; dashed circles are spheres off the plane, projected.</text>"##,
-        c(MARGIN),
-        c(y + 22.0)
-    );
-    let _ = writeln!(
-        svg,
-        r##"<text x="{}" y="{}" fill="#444">Rays that leave the plane (shadow rays to off-plane lights, reflections) are drawn projected onto it. #n is the same ray in both views; the small square is the colour it returns.</text>"##,
-        c(MARGIN),
-        c(y + 37.0)
     );
 }
