@@ -7,6 +7,7 @@
 
 use crate::ground::math::Vec3;
 use crate::ground::ray::{Ray, RayKind};
+use crate::record::raytree::RayNode;
 use crate::record::recorder::Outcome;
 use crate::scene::Scene;
 use crate::stages::choice::KernelChoice;
@@ -104,20 +105,16 @@ pub(super) fn ray_drawing(p: &Placed<'_>, scene: &Scene, plane: &Plane, far: f64
         from: origin,
         to: plane.project(q),
     };
-    let light = node.light.and_then(|i| scene.lights.get(i));
+    let light_at = node
+        .light
+        .and_then(|i| scene.lights.get(i))
+        .map(|l| l.position);
     match (node.outcome, node.direction) {
         (Outcome::Hit, _) => {
             if let Some(hit) = &node.hit {
                 drawing.main = Some(to(hit.point));
-                let n = hit.normal;
-                let (nx, ny) = (n.dot(plane.across), n.dot(plane.up));
-                let length = (nx * nx + ny * ny).sqrt();
-                let projected = if length > 1e-9 {
-                    (nx / length, ny / length)
-                } else {
-                    (0.0, 0.0)
-                };
-                drawing.hit = Some((plane.project(hit.point), projected));
+                let normal = projected_normal(hit.normal, plane);
+                drawing.hit = Some((plane.project(hit.point), normal));
             }
         }
         (Outcome::Missed, Some(d)) => {
@@ -127,35 +124,22 @@ pub(super) fn ray_drawing(p: &Placed<'_>, scene: &Scene, plane: &Plane, far: f64
             });
         }
         (Outcome::Lit | Outcome::Filtered, _) => {
-            if let Some(light) = light {
-                drawing.main = Some(to(light.position));
+            if let Some(light_at) = light_at {
+                drawing.main = Some(to(light_at));
             }
         }
-        (Outcome::Blocked, Some(d)) => {
-            let blocker = node
-                .blocker
-                .as_deref()
-                .and_then(|name| scene.objects.iter().find(|o| o.name == name));
-            let light_at = light.map(|l| l.position);
-            let stop = blocker.and_then(|object| {
-                let t_max = light_at.map_or(f64::INFINITY, |l| (l - node.origin).length());
-                KernelChoice::Robust
-                    .intersect(&object.shape, &Ray::new(node.origin, d), t_max)
-                    .map(|hit| node.origin + hit.t * d)
-            });
-            match (stop, light_at) {
-                (Some(stop), Some(light_at)) => {
-                    drawing.main = Some(to(stop));
-                    drawing.beyond = Some(Segment {
-                        from: plane.project(stop),
-                        to: plane.project(light_at),
-                    });
-                    drawing.mark = Some((plane.project(stop), "blocked"));
-                }
-                (None, Some(light_at)) => drawing.main = Some(to(light_at)),
-                _ => {}
+        (Outcome::Blocked, Some(d)) => match (blocker_stop(node, d, scene, light_at), light_at) {
+            (Some(stop), Some(light_at)) => {
+                drawing.main = Some(to(stop));
+                drawing.beyond = Some(Segment {
+                    from: plane.project(stop),
+                    to: plane.project(light_at),
+                });
+                drawing.mark = Some((plane.project(stop), "blocked"));
             }
-        }
+            (None, Some(light_at)) => drawing.main = Some(to(light_at)),
+            _ => {}
+        },
         (outcome, Some(d)) if outcome.is_not_traced() => {
             drawing.dashed = true;
             drawing.main = Some(Segment {
@@ -169,6 +153,36 @@ pub(super) fn ray_drawing(p: &Placed<'_>, scene: &Scene, plane: &Plane, far: f64
         _ => {}
     }
     drawing
+}
+
+/// The unit direction of the normal `n` as seen in the plane; `(0, 0)` for a normal
+/// (nearly) perpendicular to it.
+///
+/// ```text
+/// (nx, ny) = (n · across, n · up) / |(n · across, n · up)|
+/// ```
+fn projected_normal(n: Vec3, plane: &Plane) -> (f64, f64) {
+    let (nx, ny) = (n.dot(plane.across), n.dot(plane.up));
+    let length = (nx * nx + ny * ny).sqrt();
+    if length > 1e-9 {
+        (nx / length, ny / length)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// Where the blocked shadow ray `node` (direction `d`) meets its blocker, found again
+/// with the robust kernels up to its light at `light_at`; `None` when the blocker is not
+/// in the scene or the ray misses it.
+fn blocker_stop(node: &RayNode, d: Vec3, scene: &Scene, light_at: Option<Vec3>) -> Option<Vec3> {
+    let blocker = node
+        .blocker
+        .as_deref()
+        .and_then(|name| scene.objects.iter().find(|o| o.name == name))?;
+    let t_max = light_at.map_or(f64::INFINITY, |l| (l - node.origin).length());
+    KernelChoice::Robust
+        .intersect(&blocker.shape, &Ray::new(node.origin, d), t_max)
+        .map(|hit| node.origin + hit.t * d)
 }
 
 /// Where the plane cuts a convex polygon: a segment, or `None` if it misses it. A polygon
