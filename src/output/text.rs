@@ -18,6 +18,24 @@ fn vector(v: Vec3) -> String {
 /// what it hit, how it ended, the colour it returns and its contribution to the pixel.
 #[must_use]
 pub fn node_line(node: &RayNode) -> String {
+    let mut line = heading(node);
+    if !outcome(&mut line, node) {
+        return line;
+    }
+    if let Some(local) = node.local {
+        let _ = write!(line, ", local {}", color(local));
+    }
+    let _ = write!(
+        line,
+        " → {}, contribution {}",
+        color(node.color),
+        color(node.contribution)
+    );
+    line
+}
+
+/// The start of a node's line: `#id kind (depth, weight[, Snell's law])[ to light i]`.
+fn heading(node: &RayNode) -> String {
     let mut line = format!(
         "#{} {} (depth {}, weight {}",
         node.id,
@@ -39,6 +57,12 @@ pub fn node_line(node: &RayNode) -> String {
     if let Some(light) = node.light {
         let _ = write!(line, " to light {light}");
     }
+    line
+}
+
+/// Adds to `line` what the ray met: its hit, its blocker, the transmittance that filtered
+/// it, or how it ended. False when it was not traced, and the line ends there.
+fn outcome(line: &mut String, node: &RayNode) -> bool {
     match (&node.hit, node.outcome) {
         (Some(hit), _) => {
             let side = if hit.inside { ", from inside" } else { "" };
@@ -73,7 +97,7 @@ pub fn node_line(node: &RayNode) -> String {
                 line,
                 ": not traced (total_internal_reflection: 1 − ηr²(1 − cos²θi) = {radicand:.4} < 0)"
             );
-            return line;
+            return false;
         }
         (None, outcome) if outcome.is_not_traced() => {
             let _ = write!(line, ": not traced ({})", outcome.name());
@@ -81,22 +105,13 @@ pub fn node_line(node: &RayNode) -> String {
             if node.contribution != Color::ZERO {
                 let _ = write!(line, ", contribution {}", color(node.contribution));
             }
-            return line;
+            return false;
         }
         (None, outcome) => {
             let _ = write!(line, ": {}", outcome.name());
         }
     }
-    if let Some(local) = node.local {
-        let _ = write!(line, ", local {}", color(local));
-    }
-    let _ = write!(
-        line,
-        " → {}, contribution {}",
-        color(node.color),
-        color(node.contribution)
-    );
-    line
+    true
 }
 
 /// `x` with four decimals, or six when it is small (a weight near `min_weight`), or in
