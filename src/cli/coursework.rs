@@ -5,10 +5,9 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
-use crate::coursework::answers::with_reference_answers;
 use crate::coursework::cases::builtin;
-use crate::coursework::class::grade_submissions;
-use crate::coursework::template::{write_project, Dependency};
+use crate::coursework::teacher::{answered, grade_class, new_project, repository};
+use crate::coursework::template::Dependency;
 use crate::coursework::Assignment;
 use crate::ground::error::{Error, Result};
 use crate::output;
@@ -126,46 +125,18 @@ fn parse_assignment(text: &str) -> std::result::Result<Assignment, String> {
 pub fn run(args: &CourseworkArgs) -> Result<()> {
     match &args.command {
         CourseworkCommand::New(new) => {
-            let dependency = match (&new.path, &new.git) {
-                (_, Some(url)) => Dependency::Git {
+            let dependency = match &new.git {
+                Some(url) => Dependency::Git {
                     url: url.clone(),
                     rev: new.rev.clone(),
                 },
-                (Some(path), None) => Dependency::Path(absolute(path)?),
-                (None, None) => Dependency::Path(this_repository()?),
+                None => repository(new.path.as_deref())?,
             };
-            if let Dependency::Path(path) = &dependency {
-                if !path.join("Cargo.toml").is_file() {
-                    return Err(Error::Usage(format!(
-                        "{} holds no Cargo.toml: it is not the whitted repository",
-                        path.display()
-                    )));
-                }
-            }
-            let written = write_project(&new.folder, new.assignment, &dependency, new.force)?;
-            let mut text = format!(
-                "wrote the {} assignment ({}) to {}, depending on whitted by {}:\n",
-                new.assignment,
-                new.assignment.title(),
-                new.folder.display(),
-                dependency.toml()
-            );
-            for path in written {
-                text.push_str(&format!("  {}\n", path.display()));
-            }
-            text.push_str(&format!(
-                "next: cd {} && cargo run -- check    (cargo run -- help lists every command)\n",
-                new.folder.display()
-            ));
-            crate::output::print_stdout(&text);
+            let said = new_project(&new.folder, new.assignment, &dependency, new.force)?;
+            crate::output::print_stdout(&said);
         }
         CourseworkCommand::Answers(answers) => {
-            let text = std::fs::read_to_string(&answers.file).map_err(|source| Error::Read {
-                path: answers.file.clone(),
-                source,
-            })?;
-            let name = answers.file.display().to_string();
-            let filled = with_reference_answers(&text, &name, answers.file.parent())?;
+            let filled = answered(&answers.file)?;
             match &answers.output {
                 Some(path) => output::atomic::write_atomic(path, filled.as_bytes())?,
                 None => crate::output::print_stdout(&filled),
@@ -176,68 +147,19 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             if grade.results.is_some() && grade.submissions.len() != 1 {
                 return Err(Error::Usage("--results takes one submission".into()));
             }
-            let dependency = Dependency::Path(match &grade.path {
-                Some(path) => absolute(path)?,
-                None => this_repository()?,
-            });
-            let out = absolute_or_new(&grade.out)?;
-            let graded = grade_submissions(
+            let dependency = repository(grade.path.as_deref())?;
+            let class = grade_class(
                 &grade.submissions,
                 grade.assignment,
                 &grade.cases,
                 &dependency,
-                &out,
+                &grade.out,
             )?;
-            let mut text = String::new();
-            for g in &graded {
-                text.push_str(&format!(
-                    "{:30} {:>5}/{:<5} {:>3}/{:<3} cases {:6.1} s  {}\n",
-                    g.name, g.score, g.max_score, g.passed.0, g.passed.1, g.seconds, g.status
-                ));
-            }
-            text.push_str(&format!("grades: {}\n", out.join("grades.csv").display()));
-            crate::output::print_stdout(&text);
-            if let (Some(path), [one]) = (&grade.results, graded.as_slice()) {
-                let results =
-                    std::fs::read(out.join(format!("{}.json", one.name))).map_err(|source| {
-                        Error::Read {
-                            path: out.clone(),
-                            source,
-                        }
-                    })?;
-                output::atomic::write_atomic(path, &results)?;
+            crate::output::print_stdout(&class.table());
+            if let Some(path) = &grade.results {
+                class.write_results(path)?;
             }
         }
     }
     Ok(())
-}
-
-/// The repository this program was built from, if it is still there.
-fn this_repository() -> Result<PathBuf> {
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    if here.join("Cargo.toml").is_file() {
-        Ok(here)
-    } else {
-        Err(Error::Usage(format!(
-            "the repository this program was built from ({}) is gone; pass --path DIR or --git URL",
-            here.display()
-        )))
-    }
-}
-
-/// A folder to write into, made absolute (created if missing).
-fn absolute_or_new(path: &std::path::Path) -> Result<PathBuf> {
-    std::fs::create_dir_all(path).map_err(|e| Error::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    absolute(path)
-}
-
-/// `path` made absolute (a project may be built from anywhere).
-fn absolute(path: &std::path::Path) -> Result<PathBuf> {
-    path.canonicalize().map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })
 }

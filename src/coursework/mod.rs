@@ -84,6 +84,7 @@ pub mod measure;
 pub mod report;
 pub mod run;
 pub mod scene_case;
+pub mod teacher;
 pub mod template;
 
 use std::process::ExitCode;
