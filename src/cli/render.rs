@@ -4,17 +4,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
-use serde::Serialize;
 
 use super::{parse_pixel, parse_region, SceneArgs};
 use crate::ground::error::{Error, Result};
 use crate::output;
-use crate::record::stats::Stats;
-use crate::scene::effects::Effect;
-use crate::search::{AccelChoice, BuildInfo};
-use crate::stages::choice::KernelChoice;
-use crate::tracer::budget::OverBudget;
-use crate::tracer::render::{render, trace_pixels, RenderOptions};
+use crate::scene::Scene;
+use crate::teach::render::{render_outputs, RenderRequest, Said, Started};
 
 /// `whitted render`.
 #[derive(Debug, Args)]
@@ -104,32 +99,6 @@ pub(super) fn check_distinct(paths: &[&PathBuf]) -> Result<()> {
     Ok(())
 }
 
-#[derive(Serialize)]
-struct Timing {
-    load: f64,
-    trace: f64,
-    write: f64,
-}
-
-#[derive(Serialize)]
-struct EffectOff {
-    effect: &'static str,
-    reason: String,
-}
-
-#[derive(Serialize)]
-struct StatsReport {
-    #[serde(flatten)]
-    stats: Stats,
-    effects: Vec<&'static str>,
-    effects_off: Vec<EffectOff>,
-    image: [u32; 2],
-    samples: u32,
-    kernels: KernelChoice,
-    accel: BuildInfo,
-    time_s: Timing,
-}
-
 fn default_output(scene: &Path) -> PathBuf {
     let stem = scene
         .file_stem()
@@ -148,7 +117,51 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.scene.scene));
-    // Check every request before the (possibly long) render, so that a mistake costs nothing.
+    let svg_paths = args
+        .tree_svg
+        .as_deref()
+        .map(|path| tree_svg_paths(path, &args.trace))
+        .unwrap_or_default();
+    check_request(args, &scene, &output, &svg_paths)?;
+    let loaded = Instant::now();
+
+    let tracer = args.scene.tracer(&scene);
+    let accel = super::build::build(&tracer);
+    let request = RenderRequest {
+        output: &output,
+        srgb: args.srgb,
+        threads: args.threads,
+        aov: args.aov,
+        stats: args.stats,
+        stats_json: args.stats_json.as_deref(),
+        samples: args.scene.samples,
+        trace: &args.trace,
+        tree_json: args.tree_json.as_deref(),
+        tree_svgs: &svg_paths,
+        mark: args.mark.as_deref(),
+        region: args.trace_region.zip(args.tree_jsonl.as_deref()),
+        max_tree_nodes: args.max_tree_nodes,
+    };
+    let started = Started {
+        load: started,
+        trace: loaded,
+    };
+    render_outputs(&tracer, &request, accel, started, &mut |said| match said {
+        Said::Wrote(path, what) => super::wrote(path, &what),
+        Said::Warning(text) => super::warn(&text),
+        Said::Text(text) => crate::output::print_stdout(&text),
+    })
+}
+
+/// Checks every request before the (possibly long) render, so that a mistake costs
+/// nothing: the traced pixels are in the image, each option has what it needs, and every
+/// output is a file of its own that may be written, the images named `.png`.
+fn check_request(
+    args: &RenderArgs,
+    scene: &Scene,
+    output: &PathBuf,
+    svg_paths: &[PathBuf],
+) -> Result<()> {
     for &pixel in &args.trace {
         scene.check_pixel(pixel)?;
     }
@@ -172,13 +185,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             )));
         }
     }
-    let svg_paths = args
-        .tree_svg
-        .as_deref()
-        .map(|path| tree_svg_paths(path, &args.trace))
-        .unwrap_or_default();
     let outputs: Vec<&PathBuf> = [
-        Some(&output),
+        Some(output),
         args.stats_json.as_ref(),
         args.tree_json.as_ref(),
         args.tree_jsonl.as_ref(),
@@ -186,208 +194,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     ]
     .into_iter()
     .flatten()
-    .chain(&svg_paths)
+    .chain(svg_paths)
     .collect();
     check_distinct(&outputs)?;
     for path in &outputs {
-        super::check_not_an_input(path, &scene)?;
+        super::check_not_an_input(path, scene)?;
         output::atomic::check_writable(path)?;
     }
-    super::check_png(&output, "-o")?;
+    super::check_png(output, "-o")?;
     if let Some(mark) = &args.mark {
         super::check_png(mark, "--mark")?;
     }
-    let loaded = Instant::now();
-
-    let tracer = args.scene.tracer(&scene);
-    let accel = super::build::build(&tracer);
-    crate::tracer::budget::check_tree_sizes(
-        &tracer,
-        args.trace.iter().copied(),
-        args.max_tree_nodes,
-    )?;
-    let options = RenderOptions {
-        threads: args.threads,
-        progress: true,
-    };
-    let want_stats = args.stats || args.stats_json.is_some();
-    let (image, stats, over_budget) = if let Some(kind) = args.aov {
-        // The view draws the budget's cuts itself (`--aov cuts`).
-        let view = crate::teach::aov::render_view(&tracer, kind, options)?;
-        (view, Stats::default(), 0)
-    } else if want_stats {
-        let (image, stats) = render::<Stats>(&tracer, options)?;
-        let over = stats.pixels_over_budget;
-        (image, stats, over)
-    } else {
-        let (image, over) = render::<OverBudget>(&tracer, options)?;
-        (image, Stats::default(), over.pixels)
-    };
-    let traced = Instant::now();
-
-    // The trees, before anything is written: a tree over its size limit is an error that
-    // leaves no output behind.
-    let trees = trace_pixels(&tracer, &args.trace);
-    let region = match (args.trace_region, &args.tree_jsonl) {
-        (Some(region), Some(path)) => {
-            let mut file = output::atomic::AtomicFile::create(path)?;
-            crate::output::json::stream_trees(
-                &tracer,
-                region,
-                args.max_tree_nodes,
-                args.threads,
-                &mut file,
-            )?;
-            let (x0, y0, x1, y1) = region;
-            Some((file, path, u64::from(x1 - x0 + 1) * u64::from(y1 - y0 + 1)))
-        }
-        _ => None,
-    };
-
-    output::png::write_png(&image, &output, args.srgb)?;
-    let size = format!("{}×{} PNG", image.width, image.height);
-    super::wrote(&output, &size);
-    if let Some(path) = &args.mark {
-        let mut rgb = output::png::to_rgb8(&image, args.srgb);
-        output::mark::mark_pixels(&mut rgb, image.width, image.height, &args.trace);
-        let bytes = output::png::encode_png(image.width, image.height, &rgb, path)?;
-        output::atomic::write_atomic(path, &bytes)?;
-        super::wrote(path, &format!("{size}, the traced pixels framed"));
-    }
-    if let Some(path) = &args.tree_json {
-        output::atomic::write_atomic(path, output::json::to_pretty(&trees)?.as_bytes())?;
-        super::wrote(path, &format!("{} ray tree(s), JSON", trees.len()));
-    }
-    for (tree, path) in trees.iter().zip(&svg_paths) {
-        output::atomic::write_atomic(path, output::svg::tree_svg(tree, &scene).as_bytes())?;
-        let (x, y) = (tree.pixel[0], tree.pixel[1]);
-        super::wrote(path, &format!("ray tree of pixel {x},{y}, SVG"));
-    }
-    if !trees.is_empty() && args.tree_json.is_none() && args.tree_svg.is_none() {
-        for tree in &trees {
-            crate::output::print_stdout(&output::text::tree_text(tree));
-        }
-    }
-    if let Some((file, path, count)) = region {
-        file.commit()?;
-        super::wrote(path, &format!("{count} ray trees, JSON Lines"));
-    }
-    let written = Instant::now();
-    let pixels = u64::from(image.width) * u64::from(image.height);
-    if let Some(warning) = crate::tracer::budget::over_budget_warning(&scene, over_budget, pixels) {
-        super::warn(&warning);
-    }
-
-    if want_stats {
-        let report = StatsReport {
-            stats,
-            effects: scene.effects.active.iter().map(Effect::name).collect(),
-            effects_off: scene
-                .effects
-                .off
-                .iter()
-                .map(|(e, why)| EffectOff {
-                    effect: e.name(),
-                    reason: why.to_string(),
-                })
-                .collect(),
-            image: [image.width, image.height],
-            samples: args.scene.samples,
-            kernels: tracer.kernels,
-            accel,
-            time_s: Timing {
-                load: (loaded - started).as_secs_f64(),
-                trace: (traced - loaded).as_secs_f64(),
-                write: (written - traced).as_secs_f64(),
-            },
-        };
-        if args.stats {
-            crate::output::print_stdout(&stats_text(&report));
-        }
-        if let Some(path) = &args.stats_json {
-            output::atomic::write_atomic(path, output::json::to_pretty(&report)?.as_bytes())?;
-            super::wrote(path, "render statistics, JSON");
-        }
-    }
     Ok(())
-}
-
-/// What the accelerator is, what it cost to build, and what it saved.
-fn accel_line(info: &BuildInfo, s: &Stats) -> String {
-    let built = format!(
-        "{:.1} KiB, built in {:.3} s",
-        info.bytes as f64 / 1024.0,
-        info.seconds
-    );
-    let per_ray = |n: u64| n as f64 / s.rays.total().max(1) as f64;
-    match info.accel {
-        AccelChoice::None => format!(
-            "accel           none: every ray tests all {} objects",
-            info.objects
-        ),
-        AccelChoice::Spheres => format!(
-            "accel           spheres: {} groups, {} bounding spheres, {built}; {} spheres entered ({:.1} a ray)",
-            info.leaves,
-            info.volumes,
-            s.nodes_visited,
-            per_ray(s.nodes_visited)
-        ),
-        AccelChoice::Bvh => format!(
-            "accel           bvh: {} boxes, {} leaves, depth {}, {built}; {} nodes visited ({:.1} a ray)",
-            info.volumes,
-            info.leaves,
-            info.depth,
-            s.nodes_visited,
-            per_ray(s.nodes_visited)
-        ),
-    }
-}
-
-fn stats_text(report: &StatsReport) -> String {
-    let s = &report.stats;
-    let mut lines = vec![
-        format!("image           {}×{}, {} sample(s) per pixel, {:?} kernels", report.image[0], report.image[1], report.samples * report.samples, report.kernels),
-        format!(
-            "rays            {} viewing, {} shadow, {} reflection, {} refraction ({} in all)",
-            s.rays.viewing,
-            s.rays.shadow,
-            s.rays.reflection,
-            s.rays.refraction,
-            s.rays.total()
-        ),
-        format!("tests           {} ray-object intersection tests", s.intersection_tests),
-        accel_line(&report.accel, s),
-        format!(
-            "shadow rays     {} lit, {} blocked, {} filtered",
-            s.shadow_rays.lit, s.shadow_rays.blocked, s.shadow_rays.filtered
-        ),
-        format!(
-            "terminated      {} missed, {} below min_weight, {} at max_depth, {} total internal reflection, {} effect off, {} over the ray budget ({} pixels)",
-            s.terminated.missed,
-            s.terminated.below_min_weight,
-            s.terminated.max_depth,
-            s.terminated.total_internal_reflection,
-            s.terminated.effect_off,
-            s.terminated.budget,
-            s.pixels_over_budget
-        ),
-        format!("deepest ray     depth {}", s.max_depth_reached),
-    ];
-    let on = if report.effects.is_empty() {
-        "none".to_string()
-    } else {
-        report.effects.join(", ")
-    };
-    lines.push(format!("effects         {on}"));
-    for off in &report.effects_off {
-        lines.push(format!(
-            "                {} off: {}",
-            off.effect, off.reason
-        ));
-    }
-    lines.push(format!(
-        "time            load {:.3} s, trace {:.3} s, write {:.3} s",
-        report.time_s.load, report.time_s.trace, report.time_s.write
-    ));
-    lines.join("\n") + "\n"
 }

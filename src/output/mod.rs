@@ -5,6 +5,7 @@ pub mod atomic;
 pub mod json;
 pub mod mark;
 pub mod png;
+pub mod stats;
 pub mod svg;
 pub mod text;
 

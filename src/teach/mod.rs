@@ -3,7 +3,8 @@
 //!
 //! [`explain`] works one pixel out formula by formula; [`strip`] renders the scene stage
 //! by stage; [`aov`] paints whole-image views (depth, rays, cuts); [`diff`] compares two
-//! ray trees or two pictures; [`cost`] measures what accuracy costs in time;
+//! ray trees or two pictures; [`render`] renders the whole image with the trees, the
+//! views and the statistics asked for beside it; [`cost`] measures what accuracy costs in time;
 //! [`robustness`] runs the catalogue of numerical hard cases; [`accelerators`] compares
 //! the searches for hits.
 
@@ -12,5 +13,6 @@ pub mod aov;
 pub mod cost;
 pub mod diff;
 pub mod explain;
+pub mod render;
 pub mod robustness;
 pub mod strip;
