@@ -570,38 +570,49 @@ fn build_polygon(
     match polygon {
         Ok(polygon) => Some(Shape::Polygon(polygon)),
         Err(why) => {
-            let vertex = match why {
-                PolygonError::RepeatedVertex { index: k, .. }
-                | PolygonError::NotConvex(k)
-                | PolygonError::NotPlanar { index: k, .. } => {
-                    format!("{at}.polygon.vertices[{k}]")
-                }
-                PolygonError::UvCount { .. } => format!("{at}.polygon.uv"),
-                PolygonError::EdgesCross { second: k, .. } => {
-                    format!("{at}.polygon.vertices[{k}]")
-                }
-                PolygonError::UvOnConcave => format!("{at}.polygon.uv"),
-                PolygonError::TooFewVertices(_)
-                | PolygonError::Degenerate
-                | PolygonError::SelfIntersecting => {
-                    format!("{at}.polygon.vertices")
-                }
-            };
-            let hint = match why {
-                PolygonError::NotConvex(_) => {
-                    "; list the vertices in order around a convex outline, or mark the polygon \"concave\": true"
-                }
-                PolygonError::SelfIntersecting => {
-                    "; list the vertices in order around the outline"
-                }
-                PolygonError::Degenerate | PolygonError::RepeatedVertex { .. } => {
-                    "; a polygon needs at least 3 distinct vertices that are not on one line"
-                }
-                _ => "",
-            };
-            check.fail(vertex, format!("{why}{hint}"));
+            check.fail(
+                polygon_error_at(at, &why),
+                format!("{why}{}", polygon_hint(&why)),
+            );
             None
         }
+    }
+}
+
+/// The JSON path a polygon's error is about: the vertex at fault, the `uv` list, or the
+/// vertices as a whole.
+fn polygon_error_at(at: &str, why: &PolygonError) -> String {
+    match *why {
+        PolygonError::RepeatedVertex { index: k, .. }
+        | PolygonError::NotConvex(k)
+        | PolygonError::NotPlanar { index: k, .. } => {
+            format!("{at}.polygon.vertices[{k}]")
+        }
+        PolygonError::UvCount { .. } => format!("{at}.polygon.uv"),
+        PolygonError::EdgesCross { second: k, .. } => {
+            format!("{at}.polygon.vertices[{k}]")
+        }
+        PolygonError::UvOnConcave => format!("{at}.polygon.uv"),
+        PolygonError::TooFewVertices(_)
+        | PolygonError::Degenerate
+        | PolygonError::SelfIntersecting => {
+            format!("{at}.polygon.vertices")
+        }
+    }
+}
+
+/// The advice added after a polygon's error (it starts with `; `) where the error alone
+/// does not say what to do; empty otherwise.
+fn polygon_hint(why: &PolygonError) -> &'static str {
+    match why {
+        PolygonError::NotConvex(_) => {
+            "; list the vertices in order around a convex outline, or mark the polygon \"concave\": true"
+        }
+        PolygonError::SelfIntersecting => "; list the vertices in order around the outline",
+        PolygonError::Degenerate | PolygonError::RepeatedVertex { .. } => {
+            "; a polygon needs at least 3 distinct vertices that are not on one line"
+        }
+        _ => "",
     }
 }
 
