@@ -230,7 +230,7 @@ fn the_page_debugs_a_glass_pixel_and_opens_every_shipped_scene() {
     session.click(&session.find("#view option[value='cuts']"));
     session.wait_for(
         "the cuts legend",
-        "const t = document.getElementById('legend').textContent; return t.includes('total internal reflection (13483 px)')",
+        "const t = document.getElementById('legend').textContent; return t.includes('total internal reflection (11473 px)')",
         LONG,
     );
     shot(&session, "4-cuts", None);

@@ -40,7 +40,7 @@ const PIXELS: &[(&str, u32, u32)] = &[
     ("lessons/02-sphere.json", 5, 5),
 ];
 
-/// Every formula printed is a line of its catalogue entry, carries that entry's source, and
+/// Every formula printed is a line of its catalogue entry, carries that line's source, and
 /// the text and markdown print the source beside it; every slide cited exists.
 #[test]
 fn every_printed_formula_says_where_it_comes_from() {
@@ -60,8 +60,12 @@ fn every_printed_formula_says_where_it_comes_from() {
                     c.formula,
                     f.id
                 );
-                assert_eq!(c.source, f.source.to_string(), "{}", f.id);
-                match f.source {
+                // A line may cite its own source, apart from its formula's (the depth
+                // limit is slide 10's, the weight on total internal reflection the
+                // project's): `LINE_SOURCES`.
+                let source = f.source_of(&c.formula);
+                assert_eq!(c.source, source.to_string(), "{}", f.id);
+                match source {
                     Source::Slides(first, last) => {
                         assert!(first <= last && slide(last).is_some(), "{}", f.id);
                     }

@@ -329,7 +329,9 @@ fn a_new_render_replaces_the_one_under_way() {
 #[test]
 fn the_cuts_view_counts_the_glass_cubes_total_internal_reflections() {
     // 13,483 of the 76,800 pixels of the glass cube have a ray that meets total internal
-    // reflection: counted over `whitted render --trace-region` JSON Lines (issue 14).
+    // reflection (counted over `whitted render --trace-region` JSON Lines); 2,010 of them
+    // are painted red, for max_depth, listed first, so the legend counts the 11,473 that
+    // the view paints cyan.
     let server = glass();
     server.render("");
     let legend = server.get("/api/legend?kind=cuts").json();
@@ -339,7 +341,7 @@ fn the_cuts_view_counts_the_glass_cubes_total_internal_reflections() {
         .iter()
         .find(|e| e["label"] == "total internal reflection")
         .unwrap();
-    assert_eq!(tir["pixels"], 13483);
+    assert_eq!(tir["pixels"], 11473);
     let rays = server.get("/api/legend?kind=rays").json();
     let at = rays["scale"]["max_at"].as_array().unwrap().clone();
     let tree = server

@@ -14,6 +14,35 @@ fn vector(v: Vec3) -> String {
     format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
 }
 
+/// A hit point: as [`vector`], unless every coordinate is too small to show in four
+/// decimals but not all are zero (a point beside the origin), when each non-zero one is
+/// written with an exponent, so that `(-1.9e-6, 0, -4.5e-5)` does not read
+/// `(-0.0000, 0.0000, -0.0000)`.
+fn point(p: Vec3) -> String {
+    let tiny = |x: f64| x.abs() < 5e-5;
+    if p == Vec3::ZERO || !(tiny(p.x) && tiny(p.y) && tiny(p.z)) {
+        return vector(p);
+    }
+    let c = |x: f64| {
+        if x == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{x:.1e}")
+        }
+    };
+    format!("({}, {}, {})", c(p.x), c(p.y), c(p.z))
+}
+
+/// A hit's `t`: four decimals, or three significant digits below 0.01 (a hit that close
+/// to the ray's start is where rounding matters).
+fn distance(t: f64) -> String {
+    if t != 0.0 && t.abs() < 0.01 {
+        format!("{t:.2e}")
+    } else {
+        format!("{t:.4}")
+    }
+}
+
 /// One line describing a node (without the tree drawing): its id, kind, depth and weight,
 /// what it hit, how it ended, the colour it returns and its contribution to the pixel.
 #[must_use]
@@ -68,10 +97,10 @@ fn outcome(line: &mut String, node: &RayNode) -> bool {
             let side = if hit.inside { ", from inside" } else { "" };
             let _ = write!(
                 line,
-                ": hit \"{}\" at t = {:.4}{side}, p = {}",
+                ": hit \"{}\" at t = {}{side}, p = {}",
                 hit.object,
-                hit.t,
-                vector(hit.point)
+                distance(hit.t),
+                point(hit.point)
             );
             if let Some(uv) = hit.uv {
                 let _ = write!(line, ", uv = ({:.4}, {:.4})", uv.x, uv.y);
@@ -164,6 +193,18 @@ fn draw(out: &mut String, node: &RayNode, prefix: &str, last: bool) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn points_beside_the_origin_and_near_hits_keep_their_digits() {
+        assert_eq!(
+            point(Vec3::new(-1.94e-6, 0.0, -4.5e-5)),
+            "(-1.9e-6, 0, -4.5e-5)"
+        );
+        assert_eq!(point(Vec3::new(0.5, 1e-9, 0.0)), "(0.5000, 0.0000, 0.0000)");
+        assert_eq!(point(Vec3::ZERO), "(0.0000, 0.0000, 0.0000)");
+        assert_eq!(distance(4.52e-4), "4.52e-4");
+        assert_eq!(distance(4.0), "4.0000");
+    }
 
     #[test]
     fn small_weights_keep_their_digits() {

@@ -204,7 +204,7 @@ fn enclosing<'a>(shapes: impl Iterator<Item = &'a Shape> + Clone, slack: f64) ->
 
 impl Accel for BoundingSpheres {
     /// ```text
-    /// skip group g if the ray misses its sphere: |f − (f · d) d| > R,  f = c − e
+    /// skip group g if the ray misses its sphere: |f − (f · d) d| > R,  f = e − c
     /// tests = the objects of the groups whose sphere the ray meets
     /// ```
     /// A sphere that starts beyond the best hit so far is skipped too.

@@ -20,13 +20,15 @@ pub trait Recursion {
     /// weight' = weight · Ks
     /// weight' = weight · (Ks + Kt)
     /// weight' = weight · Kt
-    /// weight' < MinWeight or depth' > max_depth: not traced
+    /// weight' < MinWeight: not traced
+    /// depth' > max_depth: not traced
     /// ```
-    /// The first is the reflection ray's (the slide's `Ws = Ks`), the last the refraction
+    /// The first is the reflection ray's (the slide's `Ws = Ks`), the third the refraction
     /// ray's (`Wt = Kt`); on total internal reflection the tracer asks again with `Ks + Kt`
     /// and `0`, and the reflection ray carries `weight · (Ks + Kt)`: the light that cannot
-    /// leave the medium is reflected. A child whose weight falls below `min_weight`, or
-    /// deeper than `max_depth`, is not traced (slide 10, criteria 3 and 4).
+    /// leave the medium is reflected (this project's rule). A child whose weight falls below
+    /// `min_weight` (slide 12's test), or deeper than `max_depth` (slide 10, criterion 4),
+    /// is not traced.
     #[inline]
     fn weights(&self, weight: f64, ks: f64, kt: f64) -> (f64, f64) {
         (weight * ks, weight * kt)
@@ -36,7 +38,10 @@ pub trait Recursion {
     ///
     /// ```text
     /// color = Il + Ks·Is + Kt·It
+    /// color = Il + (Ks + Kt)·Is
     /// ```
+    /// The second is the first on total internal reflection, where the tracer passes
+    /// `Ks + Kt` as `ks`, `0` as `kt` and black as `it` (no refraction ray exists).
     #[inline]
     fn combine(&self, il: Color, ks: f64, is: Color, kt: f64, it: Color) -> Color {
         il + ks * is + kt * it

@@ -74,7 +74,8 @@ pub trait Shadows {
         faces_light(n, l)
     }
 
-    /// The shadow ray from `origin` towards `light`, and the `t` where it stops (slide 23:
+    /// The shadow ray from `origin` towards `light`, one for each light, and the `t` where
+    /// it stops (slide 23:
     /// "we shoot a shadow ray from the point to every light source"). `origin` is where a
     /// secondary ray leaving the hit point towards the light starts
     /// ([`super::spawning::Spawning`]).

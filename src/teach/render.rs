@@ -15,7 +15,7 @@ use crate::output::stats::{StatsReport, Timing};
 use crate::record::raytree::PixelTree;
 use crate::record::stats::Stats;
 use crate::search::BuildInfo;
-use crate::teach::aov::AovKind;
+use crate::teach::aov::{AovKind, Legend};
 use crate::tracer::budget::OverBudget;
 use crate::tracer::render::{render, trace_pixels, Image, RenderOptions};
 use crate::tracer::Tracer;
@@ -95,7 +95,7 @@ pub fn render_outputs(
         request.max_tree_nodes,
     )?;
     let want_stats = request.stats || request.stats_json.is_some();
-    let (image, stats, over_budget) = picture(tracer, request, want_stats)?;
+    let (image, stats, over_budget, legend) = picture(tracer, request, want_stats)?;
     let traced = Instant::now();
 
     // The trees, before anything is written: a tree over its size limit is an error that
@@ -106,6 +106,10 @@ pub fn render_outputs(
         None => None,
     };
     write_pictures(&image, request, say)?;
+    if let Some(legend) = legend {
+        // What the view's legend says, in numbers a lesson can quote.
+        say(Said::Text(legend.to_text()));
+    }
     write_trees(&trees, tracer, request, say)?;
     if let Some((file, path, count)) = region {
         file.commit()?;
@@ -148,22 +152,22 @@ fn picture(
     tracer: &Tracer<'_>,
     request: &RenderRequest<'_>,
     want_stats: bool,
-) -> Result<(Image, Stats, u64)> {
+) -> Result<(Image, Stats, u64, Option<Legend>)> {
     let options = RenderOptions {
         threads: request.threads,
         progress: true,
     };
     Ok(if let Some(kind) = request.aov {
         // The view draws the budget's cuts itself (`--aov cuts`).
-        let view = crate::teach::aov::render_view(tracer, kind, options)?;
-        (view, Stats::default(), 0)
+        let (view, legend) = crate::teach::aov::render_view(tracer, kind, options)?;
+        (view, Stats::default(), 0, Some(legend))
     } else if want_stats {
         let (image, stats) = render::<Stats>(tracer, options)?;
         let over = stats.pixels_over_budget;
-        (image, stats, over)
+        (image, stats, over, None)
     } else {
         let (image, over) = render::<OverBudget>(tracer, options)?;
-        (image, Stats::default(), over.pixels)
+        (image, Stats::default(), over.pixels, None)
     })
 }
 

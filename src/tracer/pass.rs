@@ -365,8 +365,14 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
     /// may be traced.
     ///
     /// ```text
-    /// weight' < MinWeight or depth' > max_depth: not traced
+    /// depth' > max_depth: not traced
+    /// weight' < MinWeight: not traced
     /// ```
+    /// Slide 12 tests the weight first; here the depth is. A branch both too deep and too
+    /// light is cut either way and brings back black, so no colour depends on the order,
+    /// only the recorded reason (`max_depth`), and `whitted explain` prints the departure
+    /// at each such branch. Keeping the order keeps every recorded tree, cuts view and cost
+    /// table as they were.
     fn cut(&self, effect: Effect, child: &RayStart) -> Option<Outcome> {
         let scene = self.scene;
         if !scene.effects.is_on(effect) {

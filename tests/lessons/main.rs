@@ -16,6 +16,11 @@
 //! expected line, `[..]` matches any text (for timings); a line `...` matches any number of
 //! lines. A command that should fail shows `? N` (its exit code) as its last line.
 //!
+//! A command written in a sentence or a caption (`` `whitted stages scenes/x.json -o
+//! images/x.png` ``) is run too, and must succeed: the figure beside it is compared like
+//! the others. Only a span that names a scene is such a command; `whitted explain SCENE
+//! --pixel X,Y` is the form of one.
+//!
 //! After a change to the tracer's output, `LESSONS_BLESS=1 cargo test --test lessons`
 //! rewrites every shown output that differs and has no `[..]` or `...` in it (those are
 //! reported, to be edited by hand); read the diff before committing it.
@@ -47,6 +52,7 @@ use std::process::Command;
 use std::sync::{Arc, Mutex, OnceLock};
 
 mod answers;
+mod notation;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -161,6 +167,94 @@ fn shown_commands(file: &Path) -> Vec<Shown> {
         }
     }
     shown
+}
+
+/// A command written in a sentence or a caption: `` `whitted stages scenes/x.json -o
+/// images/x.png` ``. Only a span that names a file under `scenes/` is a command to run; one
+/// with a word in capitals (`SCENE`, `X,Y`, `DIR`) or without a scene is the form of a
+/// command, or its name.
+#[derive(Debug)]
+struct Inline {
+    file: PathBuf,
+    line: usize,
+    args: Vec<String>,
+}
+
+/// The commands written in the sentences and captions of `file` (outside fenced blocks); a
+/// span may run over two lines.
+fn inline_commands(file: &Path) -> Vec<Inline> {
+    let text = std::fs::read_to_string(file).unwrap();
+    // The prose, with each fenced block blanked out (its lines kept, for the numbering).
+    let mut prose = String::new();
+    let mut fenced = false;
+    for line in text.lines() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+        } else if !fenced {
+            prose += line;
+        }
+        prose.push('\n');
+    }
+    let mut found = Vec::new();
+    let mut at = 0;
+    for (i, piece) in prose.split('`').enumerate() {
+        let line = prose[..at].matches('\n').count() + 1;
+        at += piece.len() + 1;
+        let Some(rest) = piece.strip_prefix("whitted ").filter(|_| i % 2 == 1) else {
+            continue;
+        };
+        let words = split_words(rest);
+        let placeholder = words.iter().any(|w| {
+            w.chars().any(|c| c.is_ascii_uppercase())
+                && w.chars()
+                    .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == ',')
+        });
+        if placeholder || !words.iter().any(|w| w.starts_with("scenes/")) {
+            continue;
+        }
+        found.push(Inline {
+            file: file.to_path_buf(),
+            line,
+            args: words,
+        });
+    }
+    found
+}
+
+/// Runs every command written in a sentence or caption of the lessons and their answers:
+/// each must succeed, and a figure it writes to `images/` is compared with the committed
+/// one like those of the shown commands. `whitted serve` never ends, and is run by the
+/// serve tests instead; no lesson may write it as a command to run here.
+fn run_inline_commands(folder: &Path) -> (usize, Vec<String>) {
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for file in lesson_files() {
+        for inline in inline_commands(&file) {
+            let place = format!(
+                "{}:{}",
+                inline
+                    .file
+                    .strip_prefix(root())
+                    .unwrap_or(&inline.file)
+                    .display(),
+                inline.line
+            );
+            if inline.args.first().map(String::as_str) == Some("serve") {
+                failures.push(format!("{place}: `whitted serve` cannot be run here"));
+                continue;
+            }
+            count += 1;
+            let (lines, code) = run_whitted_once(&inline.args, folder);
+            if code != 0 {
+                failures.push(format!(
+                    "{place}: `whitted {}` exits {code}:\n{}",
+                    inline.args.join(" "),
+                    lines.join("\n")
+                ));
+            }
+        }
+    }
+    (count, failures)
 }
 
 /// True when `actual` matches `pattern`, where `[..]` stands for any text.
@@ -327,6 +421,8 @@ fn every_command_in_the_lessons_prints_what_the_lesson_shows() {
             }
         }
     }
+    let (inline, inline_failures) = run_inline_commands(&folder);
+    failures.extend(inline_failures);
     failures.extend(stale_figures(&folder));
     let _ = std::fs::remove_dir_all(&folder);
     assert!(
@@ -335,10 +431,36 @@ fn every_command_in_the_lessons_prints_what_the_lesson_shows() {
     );
     assert!(
         failures.is_empty(),
-        "{} of {count} lesson commands differ:\n\n{}",
+        "{} of {count} lesson commands (and {inline} written in sentences) differ:\n\n{}",
         failures.len(),
         failures.join("\n\n")
     );
+}
+
+#[test]
+fn commands_in_sentences_are_found_and_forms_are_not() {
+    let file = std::env::temp_dir().join(format!("whitted-inline-{}.md", std::process::id()));
+    std::fs::write(
+        &file,
+        "Run `whitted stages scenes/a.json -o images/a.png`, or `whitted explain SCENE --pixel X,Y`;\n\
+         `whitted trace` and `whitted trace --pixel X,60` are names.\n\
+         ```console\n$ whitted trace scenes/b.json --pixel 1,2\n```\n\
+         Then `whitted trace scenes/c.json\n  --effects none` over two lines.\n",
+    )
+    .unwrap();
+    let found = inline_commands(&file);
+    let _ = std::fs::remove_file(&file);
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert_eq!(
+        found[0].args,
+        ["stages", "scenes/a.json", "-o", "images/a.png"]
+    );
+    assert_eq!(found[0].line, 1);
+    assert_eq!(
+        found[1].args,
+        ["trace", "scenes/c.json", "--effects", "none"]
+    );
+    assert_eq!(found[1].line, 6);
 }
 
 #[test]

@@ -262,15 +262,20 @@ impl MergeRecorder for AovRecorder {
     }
 }
 
-/// Renders the scene of `tracer` and paints the view `kind`, with its legend drawn below.
+/// Renders the scene of `tracer` and paints the view `kind`, with its legend drawn below;
+/// the legend too, for the text that says what the picture shows.
 ///
 /// # Errors
 /// As [`render`].
-pub fn render_view(tracer: &Tracer<'_>, kind: AovKind, options: RenderOptions) -> Result<Image> {
+pub fn render_view(
+    tracer: &Tracer<'_>,
+    kind: AovKind,
+    options: RenderOptions,
+) -> Result<(Image, Legend)> {
     let (image, recorder) = render::<AovRecorder>(tracer, options)?;
     let counts: Vec<Option<PixelCounts>> = recorder.pixels.iter().map(|p| Some(p.2)).collect();
     let (view, legend) = paint(kind, &counts, image.width, image.height, tracer.scene);
-    Ok(with_legend(&view, &legend))
+    Ok((with_legend(&view, &legend), legend))
 }
 
 /// The coding answer of lesson 13, compiled and run as a doctest so that it cannot rot.

@@ -30,6 +30,9 @@ pub const CUT_COLORS: [[f64; 3]; 4] = [
     [0.95, 0.80, 0.20],
 ];
 
+/// The names of [`CUT_COLORS`], for the legend as text.
+pub const CUT_COLOR_NAMES: [&str; 4] = ["magenta", "red", "cyan", "yellow"];
+
 /// The colour of a pixel with no cut, of the background in the object view, and of a
 /// pixel not yet rendered.
 const NONE_COLOR: [f64; 3] = [0.12, 0.12, 0.12];
@@ -42,7 +45,8 @@ pub struct LegendEntry {
     pub label: String,
     /// The colour, 8-bit RGB.
     pub color: [u8; 3],
-    /// How many pixels have it (for cuts: how many have that cut, painted or not).
+    /// How many pixels are painted in it (for cuts: the pixels whose first cut, in
+    /// [`Cut::BY_PRIORITY`] order, is this one; a pixel with several cuts counts once).
     pub pixels: u64,
 }
 
@@ -70,6 +74,41 @@ pub struct Legend {
     pub scale: Option<Scale>,
     /// For categories: one swatch each.
     pub entries: Vec<LegendEntry>,
+}
+
+impl Legend {
+    /// The legend as text, as the picture's legend reads: its title, then the scale's range
+    /// or each swatch with its pixels.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut out = format!("{}:", self.title);
+        if let Some(scale) = &self.scale {
+            out += &format!(" {} to {}", scale.min, scale.max);
+            if let Some([x, y]) = scale.max_at {
+                out += &format!(", the most first at pixel ({x}, {y})");
+            }
+            out.push('\n');
+        } else {
+            out.push('\n');
+            // The cuts' swatches are named by their colour too: the lessons speak of them so.
+            let named: Vec<String> = self
+                .entries
+                .iter()
+                .enumerate()
+                .map(|(i, e)| match (self.kind, CUT_COLOR_NAMES.get(i)) {
+                    (AovKind::Cuts, Some(name)) => format!("{} ({name})", e.label),
+                    (AovKind::Cuts, None) => format!("{} (grey)", e.label),
+                    _ => e.label.clone(),
+                })
+                .collect();
+            let width = named.iter().map(|n| n.chars().count()).max().unwrap_or(0);
+            for (name, e) in named.iter().zip(&self.entries) {
+                let pad = width - name.chars().count();
+                out += &format!("  {name}{}  {:>7} px\n", " ".repeat(pad), e.pixels);
+            }
+        }
+        out
+    }
 }
 
 fn rgb8(c: [f64; 3]) -> [u8; 3] {
@@ -234,7 +273,8 @@ fn object_view(pixels: &[Option<PixelCounts>], scene: &Scene) -> View {
 }
 
 /// The first of a pixel's cuts in [`Cut::BY_PRIORITY`] order, a colour per cut; each
-/// cut's swatch counts every pixel that has it, painted in its colour or not.
+/// cut's swatch counts the pixels painted in its colour, so that the counts are what the
+/// picture shows and add up to the pixels rendered.
 fn cuts_view(pixels: &[Option<PixelCounts>]) -> View {
     let paint = |p: &PixelCounts| match p.cuts.first() {
         Some(cut) => CUT_COLORS[priority(cut)],
@@ -246,7 +286,9 @@ fn cuts_view(pixels: &[Option<PixelCounts>]) -> View {
         .map(|(&cut, c)| LegendEntry {
             label: cut.label().into(),
             color: rgb8(c),
-            pixels: known(pixels).filter(|p| p.cuts.contains(cut)).count() as u64,
+            pixels: known(pixels)
+                .filter(|p| p.cuts.first() == Some(cut))
+                .count() as u64,
         })
         .collect();
     entries.push(LegendEntry {
@@ -339,7 +381,7 @@ mod tests {
     }
 
     #[test]
-    fn cuts_count_every_pixel_that_has_one_and_paint_the_first() {
+    fn cuts_count_the_pixels_painted_in_their_colour() {
         let with = |cuts: &[Cut]| {
             Some(PixelCounts {
                 cuts: cuts.iter().fold(Cuts::default(), |s, &c| s.with(c)),
@@ -360,10 +402,29 @@ mod tests {
                 .find(|e| e.label == label)
                 .map(|e| e.pixels)
         };
-        assert_eq!(count("min_weight"), Some(3));
+        // Three pixels have a min_weight cut, but only one is painted yellow: the others
+        // show total internal reflection and the budget, listed before it.
+        assert_eq!(count("min_weight"), Some(1));
         assert_eq!(count("total internal reflection"), Some(1));
         assert_eq!(count("ray budget"), Some(1));
         assert_eq!(count("no cut"), Some(1));
+        assert_eq!(count("max_depth"), Some(0));
+        let painted: u64 = legend.entries.iter().map(|e| e.pixels).sum();
+        assert_eq!(painted, 4, "every pixel is counted once");
+        let text = legend.to_text();
+        assert!(
+            text.starts_with("branches cut, by the first listed:\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("  min_weight (yellow)                     1 px\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("  total internal reflection (cyan)        1 px\n"),
+            "{text}"
+        );
+        assert!(text.contains("  no cut (grey)"), "{text}");
         assert_eq!(image.pixels[0], color(CUT_COLORS[2]));
         assert_eq!(image.pixels[1], color(CUT_COLORS[3]));
         assert_eq!(image.pixels[3], color(CUT_COLORS[0]));

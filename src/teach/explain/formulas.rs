@@ -26,6 +26,37 @@ pub enum Source {
     Addition(&'static str),
 }
 
+/// The lines of a formula whose source is not the formula's own: (the formula's id, the
+/// start of the line, its source). A formula that mixes the lecture's lines with the
+/// project's (the weight on total internal reflection) or with another slide's (the depth
+/// limit of slide 10, the point `pt` that slide 20 names) cites each line where it is from.
+pub const LINE_SOURCES: &[(&str, &str, Source)] = &[
+    (
+        "polygon.plane",
+        "pt = e + t d",
+        Source::Slides(20, 20),
+    ),
+    (
+        "recursion.weight",
+        "weight' = weight · (Ks + Kt)",
+        Source::Addition(
+            "this project's: on total internal reflection the reflection ray carries the refraction's Kt too",
+        ),
+    ),
+    (
+        "recursion.weight",
+        "depth' > max_depth",
+        Source::Slides(10, 10),
+    ),
+    (
+        "recursion.sum",
+        "color = Il + (Ks + Kt)·Is",
+        Source::Addition(
+            "this project's: on total internal reflection Kt joins Ks and It is not traced",
+        ),
+    ),
+];
+
 /// One slide of the lecture.
 const fn slide(n: u32) -> Source {
     Source::Slides(n, n)
@@ -263,7 +294,7 @@ pub const CATALOGUE: &[Formula] = &[
         name: "the polygon's unit normal, for shading",
         text: "n = np / |np|",
         tex: r"n = \frac{n_p}{\lVert n_p \rVert}",
-        source: Source::Addition("Newell's normal, Tampieri in Graphics Gems III"),
+        source: Source::Addition("slide 18's np scaled to unit length; the robust kernels take Newell's normal instead, Tampieri in Graphics Gems III"),
         lesson: "03-ray-polygon-intersection.md",
         function: "src/geometry/polygon.rs: Polygon::new",
     },
@@ -299,7 +330,7 @@ pub const CATALOGUE: &[Formula] = &[
         name: "the light direction L, the unit vector to a light",
         text: "L = (light − p) / |light − p|",
         tex: r"L = \frac{\mathit{light} - p}{\lVert \mathit{light} - p \rVert}",
-        source: slide(24),
+        source: Source::Addition("the unit vector to a point light; slide 24 names the light direction without a formula"),
         lesson: "04-local-illumination.md",
         function: "src/scene/light.rs: to_light",
     },
@@ -363,16 +394,16 @@ pub const CATALOGUE: &[Formula] = &[
         text: "for each object i: t_i = intersect(ray, object i);  P = the hit with the smallest t_i\ntests = N",
         tex: r"P = \arg\min_i t_i \text{ over all } N \text{ objects};\quad \mathit{tests} = N",
         source: Source::Slides(12, 13),
-        lesson: "08-recursion-and-the-ray-tree.md",
+        lesson: "12-acceleration.md",
         function: "src/search/list.rs: ObjectList::closest_hit",
     },
     Formula {
         id: "accel.spheres",
         name: "bounding spheres: a group's objects tested only when the ray meets its sphere",
-        text: "skip group g if the ray misses its sphere: |f − (f · d) d| > R,  f = c − e\ntests = the objects of the groups whose sphere the ray meets",
+        text: "skip group g if the ray misses its sphere: |f − (f · d) d| > R,  f = e − c\ntests = the objects of the groups whose sphere the ray meets",
         tex: r"\text{skip } g \text{ if } |f - (f \cdot d)\,d| > R,\ f = c - e;\quad \mathit{tests} = \textstyle\sum_{g \text{ met}} N_g",
-        source: slide(14),
-        lesson: "08-recursion-and-the-ray-tree.md",
+        source: Source::Addition("slide 14's bounding volumes, grouped by this project: about √N objects a sphere"),
+        lesson: "12-acceleration.md",
         function: "src/search/spheres.rs: BoundingSpheres::closest_hit",
     },
     Formula {
@@ -381,7 +412,7 @@ pub const CATALOGUE: &[Formula] = &[
         text: "skip a box the ray misses, or enters beyond the best t so far\nleaf: test its objects;  node: its two boxes, the nearer first\ntests = the objects of the leaves reached",
         tex: r"\text{skip a box with } t_\text{enter} > t_\text{best};\quad \mathit{tests} = \textstyle\sum_{\text{leaves reached}} N_\ell",
         source: Source::Addition("bounding volume hierarchy, Kay & Kajiya 1986; boxes split by the surface area heuristic, MacDonald & Booth 1990"),
-        lesson: "08-recursion-and-the-ray-tree.md",
+        lesson: "12-acceleration.md",
         function: "src/search/bvh.rs: Bvh::closest_hit",
     },
     Formula {
@@ -396,7 +427,7 @@ pub const CATALOGUE: &[Formula] = &[
     Formula {
         id: "recursion.weight",
         name: "a child ray's weight (the slide's Ws and Wt taken as Ks and Kt), and the cut",
-        text: "weight' = weight · Ks\nweight' = weight · (Ks + Kt)\nweight' = weight · Kt\nweight' < MinWeight or depth' > max_depth: not traced",
+        text: "weight' = weight · Ks\nweight' = weight · (Ks + Kt)\nweight' = weight · Kt\nweight' < MinWeight: not traced\ndepth' > max_depth: not traced",
         tex: r"w' = w\,K_s \text{ or } w\,K_t;\quad w' < \mathit{MinWeight} \Rightarrow \text{not traced}",
         source: slide(12),
         lesson: "08-recursion-and-the-ray-tree.md",
@@ -504,7 +535,7 @@ pub const CATALOGUE: &[Formula] = &[
     Formula {
         id: "recursion.sum",
         name: "what a ray brings back",
-        text: "color = Il + Ks·Is + Kt·It",
+        text: "color = Il + Ks·Is + Kt·It\ncolor = Il + (Ks + Kt)·Is",
         tex: r"\mathit{color} = I_l + K_s I_s + K_t I_t",
         source: slide(12),
         lesson: "08-recursion-and-the-ray-tree.md",
@@ -554,6 +585,16 @@ impl Formula {
     pub fn function_name(&self) -> &'static str {
         let qualified = self.function.split(": ").nth(1).unwrap_or("");
         qualified.rsplit("::").next().unwrap_or(qualified)
+    }
+
+    /// Where the line `line` of [`Formula::text`] comes from: its own entry in
+    /// [`LINE_SOURCES`], or the formula's [`Formula::source`].
+    #[must_use]
+    pub fn source_of(&self, line: &str) -> Source {
+        LINE_SOURCES
+            .iter()
+            .find(|(id, start, _)| *id == self.id && line.starts_with(start))
+            .map_or(self.source, |&(_, _, source)| source)
     }
 
     /// The line of [`Formula::text`] that starts with `start`.
@@ -658,6 +699,38 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Every line given a source of its own is a line of its formula, and a line that
+    /// mixes the project's rule into a slide's formula cites the project, not the slide.
+    #[test]
+    fn line_sources_name_lines_of_their_formulas() {
+        for (id, start, source) in LINE_SOURCES {
+            let f = formula(id);
+            let line = f.line(start);
+            assert_eq!(f.source_of(line), *source, "{id}: {line}");
+            assert_ne!(
+                *source, f.source,
+                "{id}: {line} repeats the formula's source"
+            );
+        }
+        let weight = formula("recursion.weight");
+        assert_eq!(
+            weight.source_of("weight' = weight · Kt"),
+            Source::Slides(12, 12)
+        );
+        assert!(matches!(
+            weight.source_of("weight' = weight · (Ks + Kt)"),
+            Source::Addition(_)
+        ));
+        assert_eq!(
+            weight.source_of("depth' > max_depth: not traced"),
+            Source::Slides(10, 10)
+        );
+        assert_eq!(
+            formula("polygon.plane").source_of("pt = e + t d"),
+            Source::Slides(20, 20)
+        );
     }
 
     #[test]

@@ -14,6 +14,12 @@ use super::step::{calc, Calc};
 use super::walk::{At, Walker};
 use super::Stage;
 
+/// Slide 12 spawns both rays at every hit.
+const NO_REFRACTION_DEPARTURE: &str =
+    "the pseudocode of slide 12 traces a refraction ray at every hit; this \
+    project traces none when Kt = 0: it would add Kt·It = 0, and its weight, weight · 0, is \
+    below any MinWeight > 0 (with MinWeight = 0 the slide would trace it for nothing)";
+
 impl Walker<'_> {
     /// The refraction ray `refraction` of `node`, or why the surface has none.
     pub(super) fn refraction(
@@ -34,6 +40,7 @@ impl Walker<'_> {
                 Vec::new(),
             );
             step.verdict = Some("Kt = 0: the surface is opaque, no refraction ray".to_string());
+            step.departure = Some(NO_REFRACTION_DEPARTURE.to_string());
         }
     }
 
@@ -59,9 +66,11 @@ impl Walker<'_> {
         let title = format!("the refraction ray #{}", child.id);
         let Some(snell) = child.snell else {
             let verdict = self.cut_reason(child, "Kt", material.kt, node.weight);
+            let departure = self.cut_departure(child);
             let step = self.push(at, Stage::Refraction, Some(fw), title, calcs);
             step.about = Some(child.id);
             step.verdict = Some(verdict);
+            step.departure = departure;
             return;
         };
         let side = if hit.inside {

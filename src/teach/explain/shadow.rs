@@ -2,13 +2,15 @@
 //! the shadow ray with what it lets through, `S` (slides 22-24). Lesson `05-shadows.md`
 //! goes with it.
 
+use crate::geometry::NAIVE_T_MIN;
 use crate::ground::math::Vec3;
-use crate::ground::ray::RayKind;
+use crate::ground::ray::{Ray, RayKind};
 use crate::record::raytree::{HitNode, RayNode};
 use crate::record::recorder::Outcome;
 use crate::scene::light::PointLight;
+use crate::stages::choice::KernelChoice;
 
-use super::format::{num, values, vec3};
+use super::format::{num, readable, values, vec3};
 use super::formulas::formula;
 use super::step::{calc, Calc};
 use super::walk::{At, Walker};
@@ -20,7 +22,7 @@ const GRAZING_DEPARTURE: &str = "slide 24 skips the shadow ray when n · L is ne
 
 /// Slide 24 leaves open how a shadow ray crosses a transparent surface.
 const FILTERED_DEPARTURE: &str = "the shadow ray is not bent by the transparent surfaces it \
-    crosses; each only filters it by its Kt (slide 24 leaves the computation open)";
+    crosses; each only filters it by its Kt (slide 24 leaves its 'more computations' open)";
 
 impl Walker<'_> {
     /// The shadow ray towards light `index` (`l` the unit vector to it, `nl` = `n · L`), or
@@ -59,6 +61,7 @@ impl Walker<'_> {
             Some(sh) => self.shadow_ray(sh, l),
             None => (1.0, "S = 1".to_string(), None),
         };
+        let note = shadow.and_then(|sh| self.crossings_note(sh, &self.scene.lights[index]));
         let title = match shadow {
             Some(sh) => format!("light {index}: the shadow ray #{}", sh.id),
             None => format!("light {index}: the shadow ray"),
@@ -72,8 +75,48 @@ impl Walker<'_> {
         );
         step.about = shadow.map(|sh| sh.id);
         step.verdict = Some(verdict);
+        step.note = note;
         step.departure = departure;
         Some(s)
+    }
+
+    /// Where the shadow ray `sh` crosses surfaces before `light`, as the reference's exact
+    /// tests find them, when it crosses any: what blocked or filtered it, and how far from
+    /// its start. With the naive kernels, a crossing closer than their `ε` is one they
+    /// ignore, and the note says so (a ball smaller than `ε` lets the light through).
+    fn crossings_note(&self, sh: &RayNode, light: &PointLight) -> Option<String> {
+        let direction = sh.direction?;
+        if sh.outcome.is_not_traced() {
+            return None;
+        }
+        let ray = Ray::new(sh.origin, direction);
+        let t_max = (light.position - sh.origin).length();
+        let mut met = Vec::new();
+        for object in &self.scene.objects {
+            let mut ts = Vec::new();
+            KernelChoice::Robust.crossings(&object.shape, &ray, t_max, |t| ts.push(t));
+            if !ts.is_empty() {
+                let ts: Vec<String> = ts.into_iter().map(readable).collect();
+                met.push(format!("\"{}\" at t = {}", object.name, ts.join(" and ")));
+            }
+        }
+        if met.is_empty() {
+            return None;
+        }
+        let naive = matches!(self.kernels, KernelChoice::Naive | KernelChoice::NaiveF32);
+        let ignored = if naive && sh.outcome == Outcome::Lit {
+            format!(
+                "; the naive kernels ignore every hit closer than ε = {}, so they met none of them",
+                readable(NAIVE_T_MIN)
+            )
+        } else {
+            String::new()
+        };
+        Some(format!(
+            "the exact tests cross {} before the light (t = {}){ignored}",
+            met.join(", "),
+            readable(t_max)
+        ))
     }
 
     /// What the traced shadow ray `sh` (towards `l`, unless it has its own direction) lets

@@ -1,9 +1,15 @@
-//! The lecture's slides: the number printed under each one and its title, with the words a
-//! text must use when it cites the slide (what the slide is about). The code, the formula
-//! catalogue and the lessons cite slides by these numbers; the tests below read every
-//! `slide N` in `src/` and `lessons/` and check that the slide exists and that the text
-//! around the citation speaks of what the slide shows, so that a number off by one (or a
-//! slide cited for the wrong stage) is caught.
+//! The lecture's slides: the number printed under each one and its title, with the phrases
+//! a text must use when it cites the slide (what that slide, and no neighbour of it, shows).
+//! The code, the formula catalogue and the lessons cite slides by these numbers; the tests
+//! below read every `slide N` in `src/` and `lessons/` and check that the slide exists and
+//! that the text around the citation speaks of what the slide shows, so that a number off
+//! by one (or a slide cited for the wrong stage) is caught.
+//!
+//! Three runs of slides treat one subject over several pages: the sphere (14–16), the
+//! polygon (17–20) and shadows (22–24). A word such as "sphere" fits every slide of its run,
+//! so it only backs a citation of the whole run or part of it (`slides 14-16`, its
+//! [`Slide::topic`]); a citation of one slide must use a phrase of that slide alone
+//! ([`Slide::about`]), and the phrases of neighbours in a run never name each other.
 
 /// One slide of the lecture.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -12,10 +18,18 @@ pub struct Slide {
     pub number: u32,
     /// Its title, as on the slide (the pseudocode slide has none; it is named here).
     pub title: &'static str,
-    /// What it is about: a text citing it must use one of these (case-insensitive, each
-    /// the start of a word; two-letter symbols such as `Il` whole words).
+    /// What it is about, and its neighbours are not: a text citing it must use one of these
+    /// (case-insensitive, each the start of a word; two-letter symbols such as `Il` whole
+    /// words).
     pub about: &'static [&'static str],
+    /// The subject it shares with the other slides of its run (the sphere's, the polygon's,
+    /// the shadows'): enough for a citation of several slides, never for one alone.
+    pub topic: &'static [&'static str],
 }
+
+/// The runs of slides on one subject, first and last, where a citation one off would land
+/// on a slide of the same title.
+pub const RUNS: [(u32, u32); 3] = [(14, 16), (17, 20), (22, 24)];
 
 /// Every slide, in order (slide 2 is a picture without text).
 pub const SLIDES: &[Slide] = &[
@@ -23,11 +37,13 @@ pub const SLIDES: &[Slide] = &[
         number: 1,
         title: "Ray Tracing",
         about: &["ray tracing"],
+        topic: &[],
     },
     Slide {
         number: 2,
         title: "(a picture)",
         about: &[],
+        topic: &[],
     },
     Slide {
         number: 3,
@@ -38,23 +54,33 @@ pub const SLIDES: &[Slide] = &[
             "appel",
             "kay",
             "greenberg",
-            "whitted",
+            "whitted developed",
+            "1981",
         ],
+        topic: &[],
     },
     Slide {
         number: 4,
         title: "Principle of Ray Tracing",
-        about: &["direct", "indirect"],
+        about: &["direct", "indirect", "light interaction"],
+        topic: &[],
     },
     Slide {
         number: 5,
         title: "Ray Tracing Algorithm",
-        about: &["propagat", "opposite", "light sources", "enter the eye"],
+        about: &[
+            "propagat",
+            "opposite",
+            "light sources issue",
+            "enter the eye",
+        ],
+        topic: &["ray tracing algorithm"],
     },
     Slide {
         number: 6,
         title: "Ray Tracing Algorithm",
-        about: &["view point", "through a pixel", "first object"],
+        about: &["view point", "through a pixel", "first object", "issued"],
+        topic: &["ray tracing algorithm"],
     },
     Slide {
         number: 7,
@@ -64,8 +90,14 @@ pub const SLIDES: &[Slide] = &[
             "kinds of ray",
             "ray kinds",
             "types of ray",
-            "viewing ray",
+            "4 types",
             "shading test ray",
+        ],
+        topic: &[
+            "viewing ray",
+            "shadow ray",
+            "reflection ray",
+            "refraction ray",
         ],
     },
     Slide {
@@ -81,12 +113,15 @@ pub const SLIDES: &[Slide] = &[
             "Kt",
             "weighted",
             "three parts",
+            "3 parts",
         ],
+        topic: &["ray tracing algorithm"],
     },
     Slide {
         number: 9,
         title: "Ray Tracing Algorithm",
         about: &["inverse", "ideal surfaces"],
+        topic: &["ray tracing algorithm"],
     },
     Slide {
         number: 10,
@@ -104,11 +139,21 @@ pub const SLIDES: &[Slide] = &[
             "hit nothing",
             "background",
         ],
+        topic: &[],
     },
     Slide {
         number: 11,
         title: "Algorithm",
-        about: &["pixel", "view point", "unique ray"],
+        about: &[
+            "unique ray",
+            "each pixel",
+            "every pixel",
+            "colour of the pixel",
+            "color of the pixel",
+            "pixel's colour",
+            "viewing ray's direction",
+        ],
+        topic: &["viewing ray", "pixel"],
     },
     Slide {
         number: 12,
@@ -129,89 +174,157 @@ pub const SLIDES: &[Slide] = &[
             "search",
             "black",
         ],
+        topic: &[],
     },
     Slide {
         number: 13,
         title: "Ray Intersection",
-        about: &["intersection", "e + t", "core", "hit point", "closest hit"],
+        about: &[
+            "intersection",
+            "e + t",
+            "core",
+            "hit point",
+            "closest hit",
+            "t > 0",
+        ],
+        topic: &[],
     },
     Slide {
         number: 14,
         title: "Ray-Sphere Intersection",
-        about: &["sphere", "bounding volume"],
+        about: &["bounding", "most commonly used"],
+        topic: &["sphere", "ray-sphere"],
     },
     Slide {
         number: 15,
         title: "Ray-Sphere Intersection",
-        about: &["sphere", "quadratic", "coefficient"],
+        about: &["quadratic", "coefficient", "sphere's equation"],
+        topic: &["sphere", "ray-sphere"],
     },
     Slide {
         number: 16,
         title: "Ray-Sphere Intersection",
-        about: &["sphere", "root", "discriminant", "behind the ray"],
+        about: &[
+            "discriminant",
+            "root",
+            "behind the ray",
+            "tangent",
+            "t < 0",
+            "sphere's normal",
+            "sphere's unit normal",
+            "unit outward normal",
+            "B² − 4",
+            "(xi − xc)/R",
+        ],
+        topic: &["sphere", "ray-sphere"],
     },
     Slide {
         number: 17,
         title: "Ray-Polygon Intersection",
-        about: &["polygon"],
+        about: &["two tests", "two steps"],
+        topic: &["polygon", "ray-polygon", "plane", "edge"],
     },
     Slide {
         number: 18,
         title: "Ray-Polygon Intersection",
-        about: &["polygon", "plane"],
+        about: &[
+            "plane",
+            "normal",
+            "np",
+            "d · n",
+            "parallel",
+            "(p1 − p0) × (p2 − p0)",
+        ],
+        topic: &["polygon", "ray-polygon", "edge"],
     },
     Slide {
         number: 19,
         title: "Ray-Polygon Intersection",
-        about: &["polygon", "edge", "half-plane"],
+        about: &["half-plane", "perpendicular", "qi =", "convex"],
+        topic: &["polygon", "ray-polygon", "plane", "edge"],
     },
     Slide {
         number: 20,
         title: "Ray-Polygon Intersection",
-        about: &["polygon", "edge", "inside", "side of"],
+        about: &[
+            "inside",
+            "inner side",
+            "left side",
+            "side of",
+            "pt",
+            "(pt − pi) · qi",
+        ],
+        topic: &["polygon", "ray-polygon", "plane", "edge"],
     },
     Slide {
         number: 21,
         title: "Ray Tracing with Textures",
         about: &["textur", "texel"],
+        topic: &[],
     },
     Slide {
         number: 22,
         title: "Shadows",
-        about: &["shadow"],
+        about: &["in shadow", "got blocked", "blocked between"],
+        topic: &["shadow"],
     },
     Slide {
         number: 23,
         title: "Shadow Rays",
-        about: &["shadow"],
+        about: &[
+            "each light",
+            "every light",
+            "easily be computed",
+            "in between",
+            "light is only allowed",
+        ],
+        topic: &["shadow"],
     },
     Slide {
         number: 24,
         title: "Shadow Rays",
         about: &[
-            "shadow",
+            "in front of the surface",
             "light direction",
             "behind the surface",
             "n · L",
+            "N · L",
+            "negative",
             "partially transparent",
+            "more computations",
+            "light is behind",
+            "only need",
+            "whether something",
+            "if something is hit",
         ],
+        topic: &["shadow"],
     },
     Slide {
         number: 25,
         title: "Refraction Direction",
-        about: &["refract", "snell", "index", "indices", "ηi"],
+        about: &[
+            "snell",
+            "index",
+            "indices",
+            "ηi",
+            "transparent objects refract",
+        ],
+        topic: &["refract"],
     },
     Slide {
         number: 26,
         title: "Refraction Direction Computation",
         about: &[
-            "refract",
             "total internal",
+            "critical angle",
             "normalize",
             "radicand",
             "cos θi",
             "n · I",
+            "square root",
+            "derivation",
         ],
+        topic: &["refract"],
     },
 ];
 
@@ -222,15 +335,31 @@ pub fn slide(number: u32) -> Option<&'static Slide> {
 }
 
 impl Slide {
-    /// True when `text` speaks of what the slide is about (see [`Slide::about`]).
+    /// True when `text` speaks of what this slide, and no neighbour, is about (see
+    /// [`Slide::about`]).
     #[must_use]
     pub fn is_named_in(&self, text: &str) -> bool {
         self.about.iter().any(|word| mentions(text, word))
     }
+
+    /// True when `text` fits a citation of this slide: by one of its own phrases, or, for
+    /// a citation of several slides (`among_others`), by the subject of its run too.
+    #[must_use]
+    pub fn fits(&self, text: &str, among_others: bool) -> bool {
+        self.is_named_in(text) || (among_others && self.topic.iter().any(|w| mentions(text, w)))
+    }
+
+    /// The run of slides on one subject this slide belongs to, if any ([`RUNS`]).
+    #[must_use]
+    pub fn run(&self) -> Option<(u32, u32)> {
+        RUNS.into_iter()
+            .find(|&(first, last)| (first..=last).contains(&self.number))
+    }
 }
 
 /// True when `word` starts a word of `text` (case-insensitive); a word of two letters or
-/// fewer must be the whole word, in the same case (`Il`, `Ks`).
+/// fewer must be the whole word, in the same case (`Il`, `Ks`). A hyphen joins words:
+/// `plane` does not start a word of `half-planes`.
 fn mentions(text: &str, word: &str) -> bool {
     let short = word.chars().count() <= 2;
     let (hay, needle) = if short {
@@ -238,7 +367,7 @@ fn mentions(text: &str, word: &str) -> bool {
     } else {
         (text.to_lowercase(), word.to_lowercase())
     };
-    let is_word = |c: Option<char>| c.is_some_and(char::is_alphanumeric);
+    let is_word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '-');
     hay.match_indices(&needle).any(|(at, _)| {
         let before = hay[..at].chars().next_back();
         let after = hay[at + needle.len()..].chars().next();
@@ -307,7 +436,7 @@ pub fn citations(text: &str) -> Vec<(usize, Vec<u32>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::teach::explain::formulas::{Source, CATALOGUE};
+    use crate::teach::explain::formulas::{Source, CATALOGUE, LINE_SOURCES};
 
     #[test]
     fn the_table_is_the_lecture_in_order() {
@@ -342,28 +471,104 @@ mod tests {
         );
         assert!(slide(25).unwrap().is_named_in("Refraction by Snell's law"));
         assert!(!slide(15).unwrap().is_named_in("a hemispherical dome"));
+        assert!(
+            !slide(18)
+                .unwrap()
+                .is_named_in("the intersection of half-planes"),
+            "a hyphen joins words"
+        );
+        assert!(slide(19)
+            .unwrap()
+            .is_named_in("the intersection of half-planes"));
     }
 
-    /// Every slide the catalogue cites exists, and the formula is about what the slide is.
+    /// Within a run of slides on one subject, no phrase of a slide names its neighbour:
+    /// otherwise a citation of the wrong one of the two would pass.
+    #[test]
+    fn neighbours_in_a_run_share_no_phrase() {
+        for (first, last) in RUNS {
+            for n in first..last {
+                let (a, b) = (slide(n).unwrap(), slide(n + 1).unwrap());
+                for (x, y) in [(a, b), (b, a)] {
+                    assert!(!x.about.is_empty(), "slide {} has no phrase", x.number);
+                    for phrase in x.about {
+                        assert!(
+                            !y.is_named_in(phrase),
+                            "{phrase:?} of slide {} also names slide {}",
+                            x.number,
+                            y.number
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// A citation one slide off, within a run, is caught: the subject alone fits a range
+    /// but not one slide.
+    #[test]
+    fn a_citation_one_off_within_a_run_fails() {
+        let cases = [
+            ("the discriminant B² − 4C", 16, 15),
+            ("the quadratic A t² + B t + C = 0", 15, 16),
+            ("spheres as bounding volumes", 14, 15),
+            (
+                "pt = e + t d, the point tested against the edges: inside",
+                20,
+                19,
+            ),
+            ("qi = np × (pi+1 − pi), perpendicular to the edge", 19, 20),
+            (
+                "t = ((p0 − e) · np) / (d · np), parallel when d · np = 0",
+                18,
+                17,
+            ),
+            ("a polygon takes two tests", 17, 18),
+            ("no shadow ray when n · L ≤ 0", 24, 23),
+            ("a shadow ray to each light", 23, 22),
+            ("a point is in shadow if the light got blocked", 22, 23),
+        ];
+        for (text, right, wrong) in cases {
+            assert!(slide(right).unwrap().fits(text, false), "{text:?}: {right}");
+            assert!(
+                !slide(wrong).unwrap().fits(text, false),
+                "{text:?}: {wrong}"
+            );
+        }
+        let sphere = "the ray-sphere test";
+        assert!((14..=16).all(|n| slide(n).unwrap().fits(sphere, true)));
+        assert!((14..=16).all(|n| !slide(n).unwrap().fits(sphere, false)));
+        assert_eq!(slide(15).unwrap().run(), Some((14, 16)));
+        assert_eq!(slide(21).unwrap().run(), None);
+    }
+
+    /// Every slide the catalogue cites exists, and the formula is about what the slide is;
+    /// a line cited apart ([`LINE_SOURCES`]) is about its own slide.
     #[test]
     fn the_catalogue_cites_slides_that_show_its_formulas() {
         let mut cited = 0;
-        for f in CATALOGUE {
-            let Source::Slides(first, last) = f.source else {
-                continue;
+        let mut check = |id: &str, source: Source, about: &str| {
+            let Source::Slides(first, last) = source else {
+                return;
             };
             for n in first..=last {
-                let s = slide(n).unwrap_or_else(|| panic!("{}: no slide {n}", f.id));
-                let about = format!("{} {} {}", f.id.replace(['.', '_'], " "), f.name, f.text);
+                let s = slide(n).unwrap_or_else(|| panic!("{id}: no slide {n}"));
                 assert!(
-                    s.is_named_in(&about),
-                    "{} cites slide {n} ({}), which is about {:?}",
-                    f.id,
+                    s.fits(about, first != last),
+                    "{id} cites slide {n} ({}), which is about {:?}",
                     s.title,
                     s.about
                 );
                 cited += 1;
             }
+        };
+        for f in CATALOGUE {
+            let about = format!("{} {} {}", f.id.replace(['.', '_'], " "), f.name, f.text);
+            check(f.id, f.source, &about);
+        }
+        for (id, start, source) in LINE_SOURCES {
+            let f = crate::teach::explain::formulas::formula(id);
+            check(id, *source, &format!("{} {}", f.name, f.line(start)));
         }
         assert!(cited >= 20, "{cited} citations");
     }
@@ -388,6 +593,17 @@ mod tests {
         let after = &text[at..end];
         let stop = after.find(['.', ';', '\n']).unwrap_or(after.len());
         &text[start + from..at + stop]
+    }
+
+    /// A neighbour of `s` in its run that `around` names by one of its own phrases without
+    /// citing it: the citation could be one off.
+    fn one_off(s: &Slide, around: &str) -> Option<u32> {
+        let (first, last) = s.run()?;
+        let cited: Vec<u32> = citations(around).into_iter().flat_map(|(_, n)| n).collect();
+        [s.number.wrapping_sub(1), s.number + 1]
+            .into_iter()
+            .filter(|m| (first..=last).contains(m) && !cited.contains(m))
+            .find(|&m| slide(m).is_some_and(|m| m.is_named_in(around)))
     }
 
     fn files(dir: &std::path::Path, ext: &str, out: &mut Vec<std::path::PathBuf>) {
@@ -421,14 +637,23 @@ mod tests {
             for (at, numbers) in citations(&text) {
                 let line = text[..at].lines().count().max(1);
                 let around = context(&text, at);
-                for n in numbers {
+                let several = numbers.len() > 1;
+                for &n in &numbers {
                     let place = format!("{}:{line}", path.strip_prefix(root).unwrap().display());
                     match slide(n) {
                         None => wrong.push(format!("{place}: no slide {n}")),
-                        Some(s) if !s.is_named_in(around) => wrong.push(format!(
+                        Some(s) if !s.fits(around, several) => wrong.push(format!(
                             "{place}: slide {n} ({}) is about {:?}, not {around:?}",
                             s.title, s.about
                         )),
+                        Some(s) if !several && one_off(s, around).is_some() => {
+                            let m = one_off(s, around).unwrap_or(0);
+                            wrong.push(format!(
+                                "{place}: the text around slide {n} speaks of slide {m}'s {:?} \
+                                 too: cite both, or say which: {around:?}",
+                                slide(m).map_or(&[][..], |m| m.about)
+                            ));
+                        }
                         Some(s) => {
                             let after = &text[at..];
                             if let Some(quoted) = after

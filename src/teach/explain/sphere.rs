@@ -137,13 +137,14 @@ fn roots_verdict(
         Some(t) if (t - t0).abs() <= (t - t1).abs() => {
             format!("{case}; t0 = {} > 0 is kept: the nearer hit", num(t0))
         }
-        Some(_) if t0 < 0.0 => format!(
+        // A root that prints as 0 is the ray's own start, whatever its sign in the last bits.
+        Some(_) if t0 < 0.0 && num(t0) != num(0.0) => format!(
             "{case}; t0 = {} < 0 is behind the ray's origin and rejected; t1 = {} is kept (the ray starts inside)",
             num(t0),
             num(t1)
         ),
         Some(_) => format!(
-            "{case}; t0 = {} is the ray's own starting point and rejected; t1 = {} is kept",
+            "{case}; t0 = {} is the ray's own starting point (at the origin, not in front of it) and rejected; t1 = {} is kept",
             num(t0),
             num(t1)
         ),

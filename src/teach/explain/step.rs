@@ -127,8 +127,8 @@ impl Explanation {
     }
 }
 
-/// A calculation with the formula `line` of catalogue entry `f` (non-finite numbers are left
-/// out of `value`).
+/// A calculation with the formula `line` of catalogue entry `f`, cited where that line comes
+/// from ([`Formula::source_of`]; non-finite numbers are left out of `value`).
 pub(super) fn calc(
     f: &Formula,
     line: &str,
@@ -139,7 +139,7 @@ pub(super) fn calc(
     Calc {
         formula: line.to_string(),
         formula_id: f.id,
-        source: f.source.to_string(),
+        source: f.source_of(line).to_string(),
         numbers,
         result,
         value: value.into_iter().filter(|v| v.is_finite()).collect(),

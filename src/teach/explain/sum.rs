@@ -24,8 +24,9 @@ const WEIGHT_DEPARTURE: &str = "slide 12 weights the recursive calls by Ws and W
 
 /// The lecture is silent on where the refracted share goes on total internal reflection.
 const TIR_DEPARTURE: &str = "on total internal reflection (where the slides only say the \
-    square root is imaginary) this project adds Kt to the reflection's Ks, because the light \
-    that cannot leave is all reflected: none is lost at the boundary";
+    square root is imaginary) this project adds Kt to the reflection's Ks and traces no \
+    refraction ray (It is not traced, so there is no Kt·It), because the light that cannot \
+    leave is all reflected: none is lost at the boundary";
 
 impl Walker<'_> {
     /// A ray that hits nothing: it brings back the background.
@@ -44,7 +45,9 @@ impl Walker<'_> {
         step.departure = Some(MISS_DEPARTURE.to_string());
     }
 
-    /// What a ray that hit brings back, from its children's colours.
+    /// What a ray that hit brings back, from its children's colours; `split` is the
+    /// material's own `(Ks, Kt)` on total internal reflection, where `ks` is their sum and
+    /// `kt` is 0.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn sum(
         &mut self,
@@ -54,8 +57,9 @@ impl Walker<'_> {
         refraction: Option<&RayNode>,
         ks: f64,
         kt: f64,
-        tir: bool,
+        split: Option<(f64, f64)>,
     ) {
+        let tir = split.is_some();
         let is = reflection.map_or(Color::ZERO, |c| c.color);
         let it = refraction.map_or(Color::ZERO, |c| c.color);
         let il = node.local.unwrap_or(Color::ZERO);
@@ -69,20 +73,35 @@ impl Walker<'_> {
         let f = formula("recursion.sum");
         let note =
             (color != node.color).then(|| format!("the tracer's colour: {}", vec3(node.color)));
-        let calcs = vec![calc(
-            f,
-            f.text,
-            format!(
-                "{} + {}·{} + {}·{}",
-                vec3(il),
-                signed_term(ks),
-                vec3(is),
-                signed_term(kt),
-                vec3(it)
+        let calcs = vec![match split {
+            Some((own, moved)) => calc(
+                f,
+                f.line("color = Il + (Ks + Kt)·Is"),
+                format!(
+                    "{} + ({} + {})·{}",
+                    vec3(il),
+                    signed_term(own),
+                    signed_term(moved),
+                    vec3(is)
+                ),
+                vec3(color),
+                values(color),
             ),
-            vec3(color),
-            values(color),
-        )];
+            None => calc(
+                f,
+                f.line("color = Il + Ks·Is + Kt·It"),
+                format!(
+                    "{} + {}·{} + {}·{}",
+                    vec3(il),
+                    signed_term(ks),
+                    vec3(is),
+                    signed_term(kt),
+                    vec3(it)
+                ),
+                vec3(color),
+                values(color),
+            ),
+        }];
         let step = self.push(
             at,
             Stage::Sum,

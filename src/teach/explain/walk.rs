@@ -113,6 +113,23 @@ impl Walker<'_> {
         }
     }
 
+    /// Where the cut of `child` departs from slide 12, if it does: the slide tests the weight
+    /// on entry, before anything else, and this tracer tests the depth first (slide 10's
+    /// criterion 4 before criterion 3), so a branch too deep and too light at once is
+    /// reported as cut by `max_depth`. No colour depends on it: either way the branch is
+    /// not traced and brings back black.
+    pub(super) fn cut_departure(&self, child: &RayNode) -> Option<String> {
+        (child.outcome == Outcome::MaxDepth && child.weight < self.scene.min_weight).then(|| {
+            format!(
+                "slide 12 tests the weight first, on entry, and this ray's weight {} < MinWeight = {} \
+                 would stop it there; this project tests the depth first (slide 10's criterion 4 \
+                 before 3), so the tree says max_depth: either way it is not traced and brings back black",
+                signed_term(child.weight),
+                num(self.scene.min_weight)
+            )
+        })
+    }
+
     /// Explains the ray `node`, then, depth first, the rays it spawned.
     pub(super) fn node(&mut self, node: &RayNode, path: &str) {
         let at = At::of(node, path);
@@ -132,21 +149,17 @@ impl Walker<'_> {
         let refraction = node.children.iter().find(|c| c.kind == RayKind::Refraction);
         let reflection = node.children.iter().find(|c| c.kind == RayKind::Reflection);
         let tir = refraction.is_some_and(|c| c.outcome == Outcome::TotalInternalReflection);
-        let ks = if tir {
-            let own = if self.scene.effects.is_on(Effect::Reflection) {
-                material.ks
-            } else {
-                0.0
-            };
-            own + material.kt
-        } else {
+        let own = if self.scene.effects.is_on(Effect::Reflection) {
             material.ks
+        } else {
+            0.0
         };
+        let ks = if tir { own + material.kt } else { material.ks };
         let kt = if tir { 0.0 } else { material.kt };
 
         // Refraction first: its outcome decides the reflection's weight.
         self.refraction(node, refraction, &at, &material);
-        self.reflection(node, hit, reflection, &at, ks, tir);
+        self.reflection(node, hit, [reflection, refraction], &at, ks, tir);
 
         // Recurse in the tracer's order: reflection, then refraction.
         for child in [reflection, refraction].into_iter().flatten() {
@@ -156,6 +169,7 @@ impl Walker<'_> {
             }
         }
 
-        self.sum(node, &at, reflection, refraction, ks, kt, tir);
+        let split = tir.then_some((own, material.kt));
+        self.sum(node, &at, reflection, refraction, ks, kt, split);
     }
 }
