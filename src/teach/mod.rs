@@ -6,13 +6,14 @@
 //! ray trees or two pictures; [`render`] renders the whole image with the trees, the
 //! views and the statistics asked for beside it; [`cost`] measures what accuracy costs in time;
 //! [`robustness`] runs the catalogue of numerical hard cases; [`accelerators`] compares
-//! the searches for hits.
+//! the searches for hits; [`figures`] draws the lecture's diagrams from the tracer's numbers.
 
 pub mod accelerators;
 pub mod aov;
 pub mod cost;
 pub mod diff;
 pub mod explain;
+pub mod figures;
 pub mod render;
 pub mod robustness;
 pub mod strip;

@@ -52,6 +52,7 @@ use std::process::Command;
 use std::sync::{Arc, Mutex, OnceLock};
 
 mod answers;
+mod figures;
 mod notation;
 
 fn root() -> &'static Path {
