@@ -43,7 +43,7 @@ pub fn readable(x: f64) -> String {
 }
 
 /// A vector as printed: `(x, y, z)`; a vector beside zero (every coordinate printing as
-/// `0.0000`, not all of them zero) with its digits kept, as [`readable`], so that a hit
+/// `0.0000`, not all of them zero) with its digits kept (as `readable` prints them), so that a hit
 /// point next to the origin reads `(-1.9e-6, 0.0000, -4.5e-5)`.
 #[must_use]
 pub fn vec3(v: Vec3) -> String {
