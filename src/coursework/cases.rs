@@ -299,6 +299,25 @@ fn invalid(file: &str, place: String, message: String) -> Error {
     Error::Usage(format!("{file}: {place}: {message}"))
 }
 
+/// Where a case is in its file, so that an error can name the file, the case and the key.
+struct CaseAt<'a> {
+    file: &'a str,
+    index: usize,
+    name: &'a str,
+}
+
+impl CaseAt<'_> {
+    /// The error `message` about the key `what` of the case (`.points`, `.inputs[2]`; empty
+    /// for the case as a whole).
+    fn invalid(&self, what: &str, message: impl Into<String>) -> Error {
+        invalid(
+            self.file,
+            format!("cases[{}] (\"{}\"){what}", self.index, self.name),
+            message.into(),
+        )
+    }
+}
+
 /// Reads a case file's text; `file` names it (`builtin:NAME` or a path) and `folder` is
 /// where its scene files are.
 ///
@@ -306,6 +325,25 @@ fn invalid(file: &str, place: String, message: String) -> Error {
 /// [`Error::Usage`] naming the file, the case and the input for anything that does not
 /// read: JSON, layout version, an unknown method, a bad input, a missing scene.
 pub fn parse_cases(text: &str, file: &str, folder: Option<&Path>) -> Result<(CaseFile, Vec<Case>)> {
+    let parsed = read_case_file(text, file)?;
+    let cases = parsed
+        .cases
+        .iter()
+        .enumerate()
+        .map(|(index, spec)| {
+            let at = CaseAt {
+                file,
+                index,
+                name: &spec.name,
+            };
+            read_case(&parsed, spec, &at, folder)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((parsed, cases))
+}
+
+/// The case file as written, if it is JSON of the layout this grader reads.
+fn read_case_file(text: &str, file: &str) -> Result<CaseFile> {
     let mut deserializer = serde_json::Deserializer::from_str(text);
     let parsed: CaseFile = serde_path_to_error::deserialize(&mut deserializer).map_err(|e| {
         let place = e.path().to_string();
@@ -326,128 +364,127 @@ pub fn parse_cases(text: &str, file: &str, folder: Option<&Path>) -> Result<(Cas
             ),
         ));
     }
-    let mut cases = Vec::new();
-    for (index, spec) in parsed.cases.iter().enumerate() {
-        let place = |what: String| format!("cases[{index}] (\"{}\"){what}", spec.name);
-        if !(spec.points.is_finite() && spec.points >= 0.0) {
-            return Err(invalid(
-                file,
-                place(".points".into()),
-                "must be a number ≥ 0".into(),
-            ));
-        }
-        let kind = match (&spec.method, &spec.scene) {
-            (Some(method), None) => {
-                if spec.inputs.is_empty() {
-                    return Err(invalid(
-                        file,
-                        place(".inputs".into()),
-                        "a unit case needs at least one input".into(),
-                    ));
-                }
-                let mut inputs = Vec::new();
-                for (i, value) in spec.inputs.iter().enumerate() {
-                    let at = place(format!(".inputs[{i}]"));
-                    let object = value
-                        .as_object()
-                        .ok_or_else(|| invalid(file, at.clone(), "an input is an object".into()))?;
-                    if let Some(key) = object.keys().find(|k| {
-                        !Call::keys(*method).contains(&k.as_str())
-                            && !["expect", "either", "note"].contains(&k.as_str())
-                    }) {
-                        return Err(invalid(
-                            file,
-                            at,
-                            format!(
-                                "unknown key \"{key}\"; {} takes {}",
-                                method,
-                                Call::keys(*method).join(", ")
-                            ),
-                        ));
-                    }
-                    let call = Call::from_json(*method, object)
-                        .map_err(|e| invalid(file, at.clone(), e))?;
-                    let expect = match object.get("expect") {
-                        None => None,
-                        Some(v) => Some(
-                            Answer::from_json(*method, v)
-                                .map_err(|e| invalid(file, at.clone(), e))?,
-                        ),
-                    };
-                    let either = object
-                        .get("either")
-                        .and_then(Value::as_bool)
-                        .unwrap_or(false);
-                    inputs.push(UnitInput {
-                        call,
-                        expect,
-                        either,
-                    });
-                }
-                CaseKind::Unit(inputs)
-            }
-            (None, Some(name)) => {
-                let (scene_text, path) = scene_text(name, folder)
-                    .map_err(|e| invalid(file, place(".scene".into()), e.to_string()))?;
-                let size = match (spec.width, spec.height) {
-                    (Some(w), Some(h)) => Some((w, h)),
-                    (None, None) => None,
-                    _ => {
-                        return Err(invalid(
-                            file,
-                            place(String::new()),
-                            "give both width and height, or neither".into(),
-                        ))
-                    }
-                };
-                let case = SceneCase {
-                    name: name.clone(),
-                    text: scene_text,
-                    path,
-                    size,
-                };
-                case.load()
-                    .map_err(|e| invalid(file, place(".scene".into()), e.to_string()))?;
-                CaseKind::Scene(case)
-            }
-            _ => {
-                return Err(invalid(
-                    file,
-                    place(String::new()),
-                    "a case has either a method and inputs or a scene".into(),
-                ));
-            }
-        };
-        let limit = spec.time_limit_s.or(parsed.time_limit_s);
-        let time_limit = match (limit, &kind) {
-            (Some(s), _) if s.is_finite() && s > 0.0 => Duration::from_secs_f64(s),
-            (Some(_), _) => {
-                return Err(invalid(
-                    file,
-                    place(".time_limit_s".into()),
-                    "must be a number of seconds > 0".into(),
-                ))
-            }
-            (None, CaseKind::Unit(_)) => UNIT_TIME_LIMIT,
-            (None, CaseKind::Scene(_)) => SCENE_TIME_LIMIT,
-        };
-        cases.push(Case {
-            origin: Origin {
-                file: file.to_string(),
-                index,
-            },
-            version: parsed.version.clone(),
-            name: spec.name.clone(),
-            points: spec.points,
-            description: spec.description.clone(),
-            hard: spec.hard,
-            visibility: spec.visibility,
-            time_limit,
-            tolerance: spec.tolerance.or(parsed.tolerance).unwrap_or_default(),
-            kind,
-        });
+    Ok(parsed)
+}
+
+/// The case `spec` of the file `parsed`, checked: its points, what it checks, and its time
+/// limit and tolerances (the file's where the case has none).
+fn read_case(
+    parsed: &CaseFile,
+    spec: &CaseSpec,
+    at: &CaseAt<'_>,
+    folder: Option<&Path>,
+) -> Result<Case> {
+    if !(spec.points.is_finite() && spec.points >= 0.0) {
+        return Err(at.invalid(".points", "must be a number ≥ 0"));
     }
-    Ok((parsed, cases))
+    let kind = match (&spec.method, &spec.scene) {
+        (Some(method), None) => CaseKind::Unit(unit_inputs(*method, &spec.inputs, at)?),
+        (None, Some(name)) => CaseKind::Scene(scene_case(name, spec, at, folder)?),
+        _ => {
+            return Err(at.invalid("", "a case has either a method and inputs or a scene"));
+        }
+    };
+    let time_limit = time_limit(spec.time_limit_s.or(parsed.time_limit_s), &kind, at)?;
+    Ok(Case {
+        origin: Origin {
+            file: at.file.to_string(),
+            index: at.index,
+        },
+        version: parsed.version.clone(),
+        name: spec.name.clone(),
+        points: spec.points,
+        description: spec.description.clone(),
+        hard: spec.hard,
+        visibility: spec.visibility,
+        time_limit,
+        tolerance: spec.tolerance.or(parsed.tolerance).unwrap_or_default(),
+        kind,
+    })
+}
+
+/// A unit case's inputs, each read as a call of `method` (there must be at least one).
+fn unit_inputs(method: Method, values: &[Value], at: &CaseAt<'_>) -> Result<Vec<UnitInput>> {
+    if values.is_empty() {
+        return Err(at.invalid(".inputs", "a unit case needs at least one input"));
+    }
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, value)| unit_input(method, value, at, &format!(".inputs[{i}]")))
+        .collect()
+}
+
+/// One input of a unit case, the input `what` of the case at `at`: the call's keys, and
+/// `expect`, `either` and `note` besides; any other key is a mistake.
+fn unit_input(method: Method, value: &Value, at: &CaseAt<'_>, what: &str) -> Result<UnitInput> {
+    let object = value
+        .as_object()
+        .ok_or_else(|| at.invalid(what, "an input is an object"))?;
+    if let Some(key) = object.keys().find(|k| {
+        !Call::keys(method).contains(&k.as_str())
+            && !["expect", "either", "note"].contains(&k.as_str())
+    }) {
+        return Err(at.invalid(
+            what,
+            format!(
+                "unknown key \"{key}\"; {} takes {}",
+                method,
+                Call::keys(method).join(", ")
+            ),
+        ));
+    }
+    let call = Call::from_json(method, object).map_err(|e| at.invalid(what, e))?;
+    let expect = match object.get("expect") {
+        None => None,
+        Some(v) => Some(Answer::from_json(method, v).map_err(|e| at.invalid(what, e))?),
+    };
+    let either = object
+        .get("either")
+        .and_then(Value::as_bool)
+        .unwrap_or(false);
+    Ok(UnitInput {
+        call,
+        expect,
+        either,
+    })
+}
+
+/// A scene case's scene `name`, found (built in, or in `folder`) and loaded once at its
+/// size, so that a scene that does not load is an error of the case file.
+fn scene_case(
+    name: &str,
+    spec: &CaseSpec,
+    at: &CaseAt<'_>,
+    folder: Option<&Path>,
+) -> Result<SceneCase> {
+    let (scene_text, path) =
+        scene_text(name, folder).map_err(|e| at.invalid(".scene", e.to_string()))?;
+    let size = match (spec.width, spec.height) {
+        (Some(w), Some(h)) => Some((w, h)),
+        (None, None) => None,
+        _ => return Err(at.invalid("", "give both width and height, or neither")),
+    };
+    let case = SceneCase {
+        name: name.to_string(),
+        text: scene_text,
+        path,
+        size,
+    };
+    case.load()
+        .map_err(|e| at.invalid(".scene", e.to_string()))?;
+    Ok(case)
+}
+
+/// A case's time limit: `limit` in seconds if given (it must be > 0), else the default of
+/// its kind.
+fn time_limit(limit: Option<f64>, kind: &CaseKind, at: &CaseAt<'_>) -> Result<Duration> {
+    match (limit, kind) {
+        (Some(s), _) if s.is_finite() && s > 0.0 => Ok(Duration::from_secs_f64(s)),
+        (Some(_), _) => Err(at.invalid(".time_limit_s", "must be a number of seconds > 0")),
+        (None, CaseKind::Unit(_)) => Ok(UNIT_TIME_LIMIT),
+        (None, CaseKind::Scene(_)) => Ok(SCENE_TIME_LIMIT),
+    }
 }
 
 /// The built-in cases of `assignment`.
