@@ -24,6 +24,7 @@ use crate::teach::explain::formulas::formula;
 use crate::tracer::Tracer;
 
 use super::attribute::{attribute, ray_of_call, Blame};
+use super::call::Call;
 use super::cases::SceneCase;
 use super::compare::Tolerance;
 use super::finding::{Finding, Status};
@@ -110,6 +111,178 @@ fn unexplained(difference: &Difference) -> Finding {
     }
 }
 
+/// A failed scene case's outcome.
+fn failed(finding: Finding, summary: String) -> SceneOutcome {
+    SceneOutcome {
+        status: Status::Failed,
+        summary,
+        finding: Some(finding),
+        notes: Vec::new(),
+    }
+}
+
+/// True when the student's colour `b` is not the reference's `a`: apart by more than the
+/// tree diff's colour tolerance `color_k`, or not a number at all.
+fn colors_differ(a: Color, b: Color, color_k: f64) -> bool {
+    let scale = 1f64.max(a.abs().max_element()).max(b.abs().max_element());
+    (a - b).abs().max_element() > color_k * UNIT_ROUNDOFF * scale
+        || !crate::ground::math::is_finite3(b)
+}
+
+/// The summary of a scene case that passed: no mistake was found in the pixels examined,
+/// so its `differing` pixels are put down to rounding that the scene made larger.
+fn passed_summary(size: &str, differing: usize) -> String {
+    if differing > 0 {
+        format!(
+            "{size}: every pixel agrees with the reference, but for {differing} whose difference is rounding made larger by the scene (every call there answers as the reference does)"
+        )
+    } else {
+        format!("{size}: every pixel agrees with the reference")
+    }
+}
+
+/// A scene rendered both ways, and what it takes to look closer at one of its pixels.
+struct Renders<'a, K: Stages> {
+    tracer: Tracer<'a>,
+    guard: &'a Guarded<'a, K>,
+    student: &'a K,
+    tolerance: &'a Tolerance,
+    /// The reference's colour and number of rays, pixel by pixel, row by row.
+    reference: Vec<(Color, u64)>,
+    /// The student's, through the guard.
+    yours: Vec<(Color, u64)>,
+}
+
+impl<K: Stages> Renders<'_, K> {
+    /// The pixel of index `i` in scan order.
+    fn pixel_at(&self, i: usize) -> (u32, u32) {
+        let width = self.tracer.scene.camera.width as usize;
+        ((i % width) as u32, (i / width) as u32)
+    }
+
+    /// The reference's and the student's ray trees of `pixel`.
+    fn trees(&self, pixel: (u32, u32)) -> (PixelTree, PixelTree) {
+        (
+            tree(&self.tracer, &Robust, pixel),
+            tree(&self.tracer, self.guard, pixel),
+        )
+    }
+
+    /// The finding when the guard caught a broken promise (NaN, t ≤ 0, a non-unit
+    /// direction), and its summary.
+    fn broken_promise(&self, size: &str) -> Option<(Finding, String)> {
+        let (Some(violation), call) = (self.guard.violation(), self.guard.violation_call()) else {
+            return None;
+        };
+        let (x, y) = violation.pixel.unwrap_or((0, 0));
+        let mut finding = Finding {
+            pixel: violation.pixel.map(|(x, y)| [x, y]),
+            call: Some(violation.call.clone()),
+            quantity: violation.quantity.clone(),
+            yours: violation.answer.clone(),
+            detail: violation.problem.clone(),
+            ..Finding::default()
+        };
+        if let Some(call) = call {
+            self.explain_broken_call(&mut finding, &call, (x, y));
+        }
+        let summary = format!(
+            "{size}: your {} returned {} at pixel ({x}, {y}), which the tracer cannot use",
+            violation.method, violation.answer
+        );
+        Some((finding, summary))
+    }
+
+    /// Fills in what the guard's finding at `pixel` does not have from the call that broke
+    /// the promise: the ray it was made for, the reference's answer, a hint, the inputs and
+    /// the formulas.
+    fn explain_broken_call(&self, finding: &mut Finding, call: &Call, pixel: (u32, u32)) {
+        let reference_answer = call.run(&Robust);
+        let tree = tree(&self.tracer, &Robust, pixel);
+        finding.ray = ray_of_call(&tree, call).and_then(|node| {
+            crate::teach::diff::find(&tree, node.id).map(|f| format!("#{} {}", node.id, f.path))
+        });
+        let yours_answer = call.run(self.student);
+        finding.hint = hints::hint(call, &yours_answer, &reference_answer);
+        finding.reference = reference_answer.text();
+        let of_call = Finding::for_call(call);
+        finding.inputs = of_call.inputs;
+        finding.formulas = of_call.formulas;
+    }
+
+    /// The pixels whose colours differ, by index in scan order.
+    fn differing(&self) -> Vec<usize> {
+        let color_k = Tolerances::default().get(crate::teach::diff::Quantity::Color);
+        (0..self.reference.len())
+            .filter(|&i| colors_differ(self.reference[i].0, self.yours[i].0, color_k))
+            .collect()
+    }
+
+    /// The first wrong quantity among the first [`MAX_PIXELS_EXAMINED`] of the `differing`
+    /// pixels, and its pixel; `None` when each of them differs only by rounding that the
+    /// scene made larger.
+    fn first_mistake(&self, differing: &[usize]) -> Option<(Finding, (u32, u32))> {
+        differing.iter().take(MAX_PIXELS_EXAMINED).find_map(|&i| {
+            let pixel = self.pixel_at(i);
+            let mut finding = self.mistake_at(pixel)?;
+            finding.pixel = Some([pixel.0, pixel.1]);
+            Some((finding, pixel))
+        })
+    }
+
+    /// The finding at `pixel`, whose colours differ: the first difference of its two ray
+    /// trees, blamed on the call that computed it. `None` when there is no difference, or
+    /// that call answers as the reference does: rounding, made larger by the scene.
+    fn mistake_at(&self, pixel: (u32, u32)) -> Option<Finding> {
+        let (a, b) = self.trees(pixel);
+        let diff = diff_trees(&a, &b, &Tolerances::default());
+        let first = diff.first()?;
+        match self.blame(first, &a, &b) {
+            Blame::Mistake(call, wrong) => {
+                let mut finding = Finding::of_call(&call, &wrong);
+                finding.ray = Some(first.ray());
+                Some(finding)
+            }
+            Blame::Amplified | Blame::Note(_) => None,
+            Blame::Unexplained => Some(unexplained(first)),
+        }
+    }
+
+    /// What the first difference of a pixel's two trees, the reference's `a` and the
+    /// student's `b`, is put down to.
+    fn blame(&self, first: &Difference, a: &PixelTree, b: &PixelTree) -> Blame {
+        attribute(first, a, b, self.tracer.scene, self.student, self.tolerance)
+    }
+
+    /// True when pixel `i` traces another number of rays than the reference's.
+    fn other_rays(&self, i: usize) -> bool {
+        self.reference[i].1 != self.yours[i].1
+    }
+
+    /// A note on the first pixel that traces other rays than the reference's: rays the
+    /// lecture would not shoot (or misses one it would), without changing a colour.
+    fn other_rays_note(&self) -> Option<String> {
+        let i = (0..self.reference.len()).find(|&i| self.other_rays(i))?;
+        let pixel = self.pixel_at(i);
+        let (a, b) = self.trees(pixel);
+        let diff = diff_trees(&a, &b, &Tolerances::default());
+        let first = diff.first()?;
+        let text = match self.blame(first, &a, &b) {
+            Blame::Note(text) => text,
+            _ => format!("{first}"),
+        };
+        let count = (0..self.reference.len())
+            .filter(|&i| self.other_rays(i))
+            .count();
+        Some(format!(
+            "pixel ({}, {}), {}: {text} ({count} pixel(s) trace other rays than the reference, with the same colours)",
+            pixel.0,
+            pixel.1,
+            first.ray()
+        ))
+    }
+}
+
 /// Runs a scene case: `guard` wraps `student` (the caller keeps it, to know the pixel if
 /// the student's code panics).
 ///
@@ -126,122 +299,32 @@ pub fn run_scene<K: Stages>(
     let (width, height) = (scene.camera.width, scene.camera.height);
     let reference = render(&tracer, &Robust, |_, _| {});
     let yours = render(&tracer, guard, |x, y| guard.set_pixel(x, y));
+    let renders = Renders {
+        tracer,
+        guard,
+        student,
+        tolerance,
+        reference,
+        yours,
+    };
     let size = format!("{} at {width}×{height}", case.name);
-    let failed = |finding: Finding, summary: String| SceneOutcome {
-        status: Status::Failed,
-        summary,
-        finding: Some(finding),
-        notes: Vec::new(),
-    };
-
-    // A broken promise: the guard has the call.
-    if let (Some(violation), call) = (guard.violation(), guard.violation_call()) {
-        let (x, y) = violation.pixel.unwrap_or((0, 0));
-        let mut finding = Finding {
-            pixel: violation.pixel.map(|(x, y)| [x, y]),
-            call: Some(violation.call.clone()),
-            quantity: violation.quantity.clone(),
-            yours: violation.answer.clone(),
-            detail: violation.problem.clone(),
-            ..Finding::default()
-        };
-        if let Some(call) = call {
-            let reference_answer = call.run(&Robust);
-            let tree = tree(&tracer, &Robust, (x, y));
-            finding.ray = ray_of_call(&tree, &call).and_then(|node| {
-                crate::teach::diff::find(&tree, node.id).map(|f| format!("#{} {}", node.id, f.path))
-            });
-            let yours_answer = call.run(student);
-            finding.hint = hints::hint(&call, &yours_answer, &reference_answer);
-            finding.reference = reference_answer.text();
-            let of_call = Finding::for_call(&call);
-            finding.inputs = of_call.inputs;
-            finding.formulas = of_call.formulas;
-        }
-        let summary = format!(
-            "{size}: your {} returned {} at pixel ({x}, {y}), which the tracer cannot use",
-            violation.method, violation.answer
-        );
+    if let Some((finding, summary)) = renders.broken_promise(&size) {
         return Ok(failed(finding, summary));
     }
-
-    // The pixels whose colours differ, and the rays of each.
-    let color_k = Tolerances::default().get(crate::teach::diff::Quantity::Color);
-    let differs = |a: Color, b: Color| {
-        let scale = 1f64.max(a.abs().max_element()).max(b.abs().max_element());
-        (a - b).abs().max_element() > color_k * UNIT_ROUNDOFF * scale
-            || !crate::ground::math::is_finite3(b)
-    };
-    let pixel_at = |i: usize| ((i % width as usize) as u32, (i / width as usize) as u32);
-    let differing: Vec<usize> = (0..reference.len())
-        .filter(|&i| differs(reference[i].0, yours[i].0))
-        .collect();
-    let mut amplified = 0;
-    for &i in differing.iter().take(MAX_PIXELS_EXAMINED) {
-        let pixel = pixel_at(i);
-        let a = tree(&tracer, &Robust, pixel);
-        let b = tree(&tracer, guard, pixel);
-        let diff = diff_trees(&a, &b, &Tolerances::default());
-        let Some(first) = diff.first() else {
-            amplified += 1;
-            continue;
-        };
-        let mut finding = match attribute(first, &a, &b, &scene, student, tolerance) {
-            Blame::Mistake(call, wrong) => {
-                let mut finding = Finding::of_call(&call, &wrong);
-                finding.ray = Some(first.ray());
-                finding
-            }
-            Blame::Amplified | Blame::Note(_) => {
-                amplified += 1;
-                continue;
-            }
-            Blame::Unexplained => unexplained(first),
-        };
-        finding.pixel = Some([pixel.0, pixel.1]);
+    let differing = renders.differing();
+    if let Some((finding, (x, y))) = renders.first_mistake(&differing) {
         let summary = format!(
-            "{size}: {} of {} pixels differ; the first wrong quantity is {} at pixel ({}, {})",
+            "{size}: {} of {} pixels differ; the first wrong quantity is {} at pixel ({x}, {y})",
             differing.len(),
-            reference.len(),
+            renders.reference.len(),
             finding.quantity,
-            pixel.0,
-            pixel.1
         );
         return Ok(failed(finding, summary));
-    }
-
-    // No mistake: notes for rays the lecture would not shoot.
-    let mut notes = Vec::new();
-    if let Some(i) = (0..reference.len()).find(|&i| reference[i].1 != yours[i].1) {
-        let pixel = pixel_at(i);
-        let (a, b) = (tree(&tracer, &Robust, pixel), tree(&tracer, guard, pixel));
-        if let Some(first) = diff_trees(&a, &b, &Tolerances::default()).first() {
-            let text = match attribute(first, &a, &b, &scene, student, tolerance) {
-                Blame::Note(text) => text,
-                _ => format!("{first}"),
-            };
-            let count = (0..reference.len())
-                .filter(|&i| reference[i].1 != yours[i].1)
-                .count();
-            notes.push(format!(
-                "pixel ({}, {}), {}: {text} ({count} pixel(s) trace other rays than the reference, with the same colours)",
-                pixel.0,
-                pixel.1,
-                first.ray()
-            ));
-        }
-    }
-    let mut summary = format!("{size}: every pixel agrees with the reference");
-    if amplified > 0 {
-        summary = format!(
-            "{size}: every pixel agrees with the reference, but for {} whose difference is rounding made larger by the scene (every call there answers as the reference does)",
-            differing.len()
-        );
     }
     Ok(SceneOutcome {
         status: Status::Passed,
-        summary,
+        summary: passed_summary(&size, differing.len()),
         finding: None,
-        notes,
+        notes: renders.other_rays_note().into_iter().collect(),
     })
 }
