@@ -146,6 +146,148 @@ fn parse_size(option: &str, text: &str) -> Result<u32, String> {
         .ok_or_else(|| format!("{option} \"{text}\": expected a whole number from 1 to 4096"))
 }
 
+/// The stage `--stage` names.
+fn parse_stage(text: &str) -> Result<Stage, String> {
+    stage_from_name(text).ok_or_else(|| {
+        format!("--stage \"{text}\": expected camera, sphere, polygon, shading, shadow, reflection, refraction, texture or sum")
+    })
+}
+
+/// The report's format `--format` names.
+fn parse_format(text: &str) -> Result<Format, String> {
+    match text {
+        "text" => Ok(Format::Text),
+        "markdown" => Ok(Format::Markdown),
+        _ => Err(format!("--format \"{text}\": expected text or markdown")),
+    }
+}
+
+/// The number of cases `--jobs` runs at once.
+fn parse_jobs(text: &str) -> Result<usize, String> {
+    text.parse()
+        .ok()
+        .filter(|&n| (1..=64).contains(&n))
+        .ok_or_else(|| format!("--jobs \"{text}\": expected a whole number from 1 to 64"))
+}
+
+/// The grader's child's request, `__case FILE INDEX`, from the words after `__case`.
+fn parse_case(words: &[String]) -> Result<Request, String> {
+    let (Some(file), Some(index)) = (words.first(), words.get(1)) else {
+        return Err("__case needs FILE INDEX".into());
+    };
+    let index = index
+        .parse()
+        .map_err(|_| format!("__case: \"{index}\" is not an index"))?;
+    Ok(Request::Case {
+        file: file.clone(),
+        index,
+    })
+}
+
+/// The options `command` takes.
+fn options_of(command: &str) -> Result<&'static [&'static str], String> {
+    let known: &'static [&'static str] = match command {
+        "scenes" => &[],
+        "render" => &["-o", "--output", "--width", "--height", "--reference"],
+        "trace" => &["--pixel", "--json", "--diff", "--width", "--height"],
+        "explain" => &["--pixel", "--stage", "--width", "--height"],
+        "check" => &["--cases", "--no-builtin", "--only", "--format", "--results", "--jobs"],
+        other => return Err(format!("unknown command \"{other}\"; the commands are render, trace, explain, check, scenes and help")),
+    };
+    Ok(known)
+}
+
+/// True for an option that is a flag, with no value after it.
+fn is_flag(option: &str) -> bool {
+    matches!(option, "--reference" | "--diff" | "--no-builtin")
+}
+
+/// What a command's words give, option by option, until they make a [`Request`].
+struct Given {
+    scene: SceneChoice,
+    output: PathBuf,
+    reference: bool,
+    pixel: Option<(u32, u32)>,
+    json: Option<PathBuf>,
+    diff: bool,
+    stages: Vec<Stage>,
+    options: CheckOptions,
+    format: Format,
+    results: Option<PathBuf>,
+}
+
+impl Given {
+    /// Nothing given yet: every option at its default.
+    fn new() -> Self {
+        Self {
+            scene: SceneChoice::default(),
+            output: PathBuf::from("render.png"),
+            reference: false,
+            pixel: None,
+            json: None,
+            diff: false,
+            stages: Vec::new(),
+            options: CheckOptions::default(),
+            format: Format::Text,
+            results: None,
+        }
+    }
+
+    /// Takes `option` with its `value` (empty for a flag).
+    fn set(&mut self, option: &str, value: String) -> Result<(), String> {
+        match option {
+            "-o" | "--output" => self.output = PathBuf::from(value),
+            "--width" => self.scene.width = Some(parse_size(option, &value)?),
+            "--height" => self.scene.height = Some(parse_size(option, &value)?),
+            "--reference" => self.reference = true,
+            "--pixel" => self.pixel = Some(parse_pixel(&value)?),
+            "--json" => self.json = Some(PathBuf::from(value)),
+            "--diff" => self.diff = true,
+            "--stage" => self.stages.push(parse_stage(&value)?),
+            "--cases" => self.options.case_dirs.push(PathBuf::from(value)),
+            "--no-builtin" => self.options.builtin = false,
+            "--only" => self.options.only = Some(value),
+            "--format" => self.format = parse_format(&value)?,
+            "--results" => self.results = Some(PathBuf::from(value)),
+            "--jobs" => self.options.jobs = parse_jobs(&value)?,
+            _ => unreachable_option(option)?,
+        }
+        Ok(())
+    }
+
+    /// The request of `command` with what was given (`trace` and `explain` need a pixel).
+    fn request(self, command: &str) -> Result<Request, String> {
+        let need_pixel = || {
+            self.pixel
+                .ok_or_else(|| format!("{command} needs --pixel X,Y"))
+        };
+        Ok(match command {
+            "scenes" => Request::Scenes,
+            "render" => Request::Render {
+                scene: self.scene,
+                output: self.output,
+                reference: self.reference,
+            },
+            "trace" => Request::Trace {
+                scene: self.scene,
+                pixel: need_pixel()?,
+                json: self.json,
+                diff: self.diff,
+            },
+            "explain" => Request::Explain {
+                scene: self.scene,
+                pixel: need_pixel()?,
+                stages: self.stages,
+            },
+            _ => Request::Check {
+                options: self.options,
+                format: self.format,
+                results: self.results,
+            },
+        })
+    }
+}
+
 /// Reads the command line (without the program's name).
 ///
 /// # Errors
@@ -154,46 +296,24 @@ pub fn parse(args: &[String]) -> Result<Request, String> {
     let Some((command, rest)) = args.split_first() else {
         return Ok(Request::Help);
     };
-    let mut scene = SceneChoice::default();
-    let mut output = PathBuf::from("render.png");
-    let mut reference = false;
-    let mut pixel = None;
-    let mut json = None;
-    let mut diff = false;
-    let mut stages = Vec::new();
-    let mut options = CheckOptions::default();
-    let mut format = Format::Text;
-    let mut results = None;
-    let mut words = rest.iter();
     let command = command.as_str();
     if command == "__case" {
-        let (Some(file), Some(index)) = (words.next(), words.next()) else {
-            return Err("__case needs FILE INDEX".into());
-        };
-        let index = index
-            .parse()
-            .map_err(|_| format!("__case: \"{index}\" is not an index"))?;
-        return Ok(Request::Case {
-            file: file.clone(),
-            index,
-        });
+        return parse_case(rest);
     }
-    let known: &[&str] = match command {
-        "help" | "--help" | "-h" => return Ok(Request::Help),
-        "scenes" => &[],
-        "render" => &["-o", "--output", "--width", "--height", "--reference"],
-        "trace" => &["--pixel", "--json", "--diff", "--width", "--height"],
-        "explain" => &["--pixel", "--stage", "--width", "--height"],
-        "check" => &["--cases", "--no-builtin", "--only", "--format", "--results", "--jobs"],
-        other => return Err(format!("unknown command \"{other}\"; the commands are render, trace, explain, check, scenes and help")),
-    };
+    if matches!(command, "help" | "--help" | "-h") {
+        return Ok(Request::Help);
+    }
+    let known = options_of(command)?;
+    let mut given = Given::new();
+    let mut words = rest.iter();
     while let Some(word) = words.next() {
         if word == "--help" || word == "-h" {
             return Ok(Request::Help);
         }
         if !word.starts_with('-') {
-            if matches!(command, "render" | "trace" | "explain") && scene.scene.is_none() {
-                scene.scene = Some(word.clone());
+            // The one word that is not an option: the scene, for the commands that render.
+            if matches!(command, "render" | "trace" | "explain") && given.scene.scene.is_none() {
+                given.scene.scene = Some(word.clone());
                 continue;
             }
             return Err(format!("{command}: unexpected \"{word}\""));
@@ -204,8 +324,7 @@ pub fn parse(args: &[String]) -> Result<Request, String> {
                 known.join(", ")
             ));
         }
-        let flag = matches!(word.as_str(), "--reference" | "--diff" | "--no-builtin");
-        let value = if flag {
+        let value = if is_flag(word) {
             String::new()
         } else {
             words
@@ -213,63 +332,9 @@ pub fn parse(args: &[String]) -> Result<Request, String> {
                 .cloned()
                 .ok_or_else(|| format!("{command}: {word} needs a value"))?
         };
-        match word.as_str() {
-            "-o" | "--output" => output = PathBuf::from(value),
-            "--width" => scene.width = Some(parse_size(word, &value)?),
-            "--height" => scene.height = Some(parse_size(word, &value)?),
-            "--reference" => reference = true,
-            "--pixel" => pixel = Some(parse_pixel(&value)?),
-            "--json" => json = Some(PathBuf::from(value)),
-            "--diff" => diff = true,
-            "--stage" => stages.push(stage_from_name(&value).ok_or_else(|| {
-                format!("--stage \"{value}\": expected camera, sphere, polygon, shading, shadow, reflection, refraction, texture or sum")
-            })?),
-            "--cases" => options.case_dirs.push(PathBuf::from(value)),
-            "--no-builtin" => options.builtin = false,
-            "--only" => options.only = Some(value),
-            "--format" => {
-                format = match value.as_str() {
-                    "text" => Format::Text,
-                    "markdown" => Format::Markdown,
-                    _ => return Err(format!("--format \"{value}\": expected text or markdown")),
-                }
-            }
-            "--results" => results = Some(PathBuf::from(value)),
-            "--jobs" => {
-                options.jobs = value
-                    .parse()
-                    .ok()
-                    .filter(|&n| (1..=64).contains(&n))
-                    .ok_or_else(|| format!("--jobs \"{value}\": expected a whole number from 1 to 64"))?;
-            }
-            _ => unreachable_option(word)?,
-        }
+        given.set(word, value)?;
     }
-    let need_pixel = || pixel.ok_or_else(|| format!("{command} needs --pixel X,Y"));
-    Ok(match command {
-        "scenes" => Request::Scenes,
-        "render" => Request::Render {
-            scene,
-            output,
-            reference,
-        },
-        "trace" => Request::Trace {
-            scene,
-            pixel: need_pixel()?,
-            json,
-            diff,
-        },
-        "explain" => Request::Explain {
-            scene,
-            pixel: need_pixel()?,
-            stages,
-        },
-        _ => Request::Check {
-            options,
-            format,
-            results,
-        },
-    })
+    given.request(command)
 }
 
 /// An option in a command's list that the parser does not read (a mistake in this file).
