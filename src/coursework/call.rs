@@ -320,108 +320,22 @@ impl Call {
     /// # Errors
     /// What is missing or wrong, naming the key.
     pub fn from_json(method: Method, object: &Map<String, Value>) -> Result<Self, String> {
-        let get = |key: &str| object.get(key).ok_or_else(|| format!("no \"{key}\""));
-        let number = |key: &str| -> Result<f64, String> {
-            get(key)?
-                .as_f64()
-                .ok_or_else(|| format!("\"{key}\" must be a number"))
-        };
-        let vector = |key: &str| -> Result<Vec3, String> { to_vec3(get(key)?, key) };
-        let t_max = || match object.get("t_max") {
-            None => Ok(f64::INFINITY),
-            Some(_) => number("t_max"),
-        };
-        let call = match method {
-            Method::IntersectSphere => Self::IntersectSphere {
-                ray: Ray {
-                    origin: vector("e")?,
-                    direction: vector("d")?,
-                },
-                sphere: Sphere {
-                    center: vector("c")?,
-                    radius: number("r")?,
-                },
-                t_max: t_max()?,
-            },
-            Method::SphereNormal => Self::SphereNormal {
-                sphere: Sphere {
-                    center: vector("c")?,
-                    radius: number("r")?,
-                },
-                p: vector("p")?,
-            },
-            Method::SpawnOrigin => Self::SpawnOrigin {
-                surface: SurfacePoint {
-                    point: vector("p")?,
-                    error: vector("error")?,
-                    outward_normal: vector("normal")?,
-                },
-                direction: vector("direction")?,
-            },
-            Method::IntersectPolygon => {
-                let vertices = get("vertices")?
-                    .as_array()
-                    .ok_or("\"vertices\" must be a list of points")?
-                    .iter()
-                    .map(|p| to_vec3(p, "vertices"))
-                    .collect::<Result<Vec<_>, _>>()?;
-                Self::IntersectPolygon {
-                    ray: Ray {
-                        origin: vector("e")?,
-                        direction: vector("d")?,
-                    },
-                    polygon: Polygon::new(vertices, None).map_err(|e| format!("vertices: {e}"))?,
-                    t_max: t_max()?,
-                }
-            }
-            Method::Ambient => Self::Ambient {
-                ia: vector("ia")?,
-                kd: number("kd")?,
-                color: vector("color")?,
-            },
-            Method::LightIntensity => Self::LightIntensity(LightAtPoint {
-                n: vector("n")?,
-                l: vector("l")?,
-                v: vector("v")?,
-                kd: number("kd")?,
-                color: vector("color")?,
-                specular: number("specular")?,
-                shininess: number("shininess")?,
-                reaching: vector("reaching")?,
-            }),
-            Method::ShootsShadowRay => Self::ShootsShadowRay {
-                n: vector("n")?,
-                l: vector("l")?,
-            },
-            Method::ShadowRay => Self::ShadowRay {
-                origin: vector("origin")?,
-                light: vector("light")?,
-            },
-            Method::ShadowFilter => Self::ShadowFilter { kt: number("kt")? },
-            Method::Reflect => Self::Reflect {
-                d: vector("d")?,
-                n: vector("n")?,
-            },
-            Method::Refract => Self::Refract {
-                d: vector("d")?,
-                n: vector("n")?,
-                eta_i: number("eta_i")?,
-                eta_t: number("eta_t")?,
-            },
-            Method::Weights => Self::Weights {
-                weight: number("weight")?,
-                ks: number("ks")?,
-                kt: number("kt")?,
-            },
-            Method::Combine => Self::Combine {
-                il: vector("il")?,
-                ks: number("ks")?,
-                is: vector("is")?,
-                kt: number("kt")?,
-                it: vector("it")?,
-            },
-        };
-        Ok(call)
+        let inputs = Inputs(object);
+        match method {
+            Method::IntersectSphere => inputs.intersect_sphere(),
+            Method::SphereNormal => inputs.sphere_normal(),
+            Method::SpawnOrigin => inputs.spawn_origin(),
+            Method::IntersectPolygon => inputs.intersect_polygon(),
+            Method::Ambient => inputs.ambient(),
+            Method::LightIntensity => inputs.light_intensity(),
+            Method::ShootsShadowRay => inputs.shoots_shadow_ray(),
+            Method::ShadowRay => inputs.shadow_ray(),
+            Method::ShadowFilter => inputs.shadow_filter(),
+            Method::Reflect => inputs.reflect(),
+            Method::Refract => inputs.refract(),
+            Method::Weights => inputs.weights(),
+            Method::Combine => inputs.combine(),
+        }
     }
 
     /// The keys [`Call::from_json`] reads for `method`.
@@ -451,6 +365,183 @@ impl Call {
             Method::Weights => &["weight", "ks", "kt"],
             Method::Combine => &["il", "ks", "is", "kt", "it"],
         }
+    }
+}
+
+/// A case file's object of inputs, read key by key; each error names its key.
+struct Inputs<'a>(&'a Map<String, Value>);
+
+impl Inputs<'_> {
+    /// The value of `key`.
+    fn get(&self, key: &str) -> Result<&Value, String> {
+        self.0.get(key).ok_or_else(|| format!("no \"{key}\""))
+    }
+
+    /// The number at `key`.
+    fn number(&self, key: &str) -> Result<f64, String> {
+        self.get(key)?
+            .as_f64()
+            .ok_or_else(|| format!("\"{key}\" must be a number"))
+    }
+
+    /// The three numbers at `key`.
+    fn vector(&self, key: &str) -> Result<Vec3, String> {
+        to_vec3(self.get(key)?, key)
+    }
+
+    /// `t_max`: no limit when it is absent.
+    fn t_max(&self) -> Result<f64, String> {
+        match self.0.get("t_max") {
+            None => Ok(f64::INFINITY),
+            Some(_) => self.number("t_max"),
+        }
+    }
+
+    /// The ray from `e` along `d`.
+    fn ray(&self) -> Result<Ray, String> {
+        Ok(Ray {
+            origin: self.vector("e")?,
+            direction: self.vector("d")?,
+        })
+    }
+
+    /// The sphere of centre `c` and radius `r`.
+    fn sphere(&self) -> Result<Sphere, String> {
+        Ok(Sphere {
+            center: self.vector("c")?,
+            radius: self.number("r")?,
+        })
+    }
+
+    /// `intersect_sphere`'s: `e`, `d`, `c`, `r` and `t_max`.
+    fn intersect_sphere(&self) -> Result<Call, String> {
+        Ok(Call::IntersectSphere {
+            ray: self.ray()?,
+            sphere: self.sphere()?,
+            t_max: self.t_max()?,
+        })
+    }
+
+    /// `sphere_normal`'s: `c`, `r` and `p`.
+    fn sphere_normal(&self) -> Result<Call, String> {
+        Ok(Call::SphereNormal {
+            sphere: self.sphere()?,
+            p: self.vector("p")?,
+        })
+    }
+
+    /// `spawn_origin`'s: `p`, its rounding `error`, the outward `normal` and `direction`.
+    fn spawn_origin(&self) -> Result<Call, String> {
+        Ok(Call::SpawnOrigin {
+            surface: SurfacePoint {
+                point: self.vector("p")?,
+                error: self.vector("error")?,
+                outward_normal: self.vector("normal")?,
+            },
+            direction: self.vector("direction")?,
+        })
+    }
+
+    /// `intersect_polygon`'s: `vertices`, `e`, `d` and `t_max` (the vertices first, and
+    /// checked as a polygon once the ray has been read).
+    fn intersect_polygon(&self) -> Result<Call, String> {
+        let vertices = self
+            .get("vertices")?
+            .as_array()
+            .ok_or("\"vertices\" must be a list of points")?
+            .iter()
+            .map(|p| to_vec3(p, "vertices"))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Call::IntersectPolygon {
+            ray: self.ray()?,
+            polygon: Polygon::new(vertices, None).map_err(|e| format!("vertices: {e}"))?,
+            t_max: self.t_max()?,
+        })
+    }
+
+    /// `ambient`'s: `ia`, `kd` and `color`.
+    fn ambient(&self) -> Result<Call, String> {
+        Ok(Call::Ambient {
+            ia: self.vector("ia")?,
+            kd: self.number("kd")?,
+            color: self.vector("color")?,
+        })
+    }
+
+    /// `light_intensity`'s: `n`, `l`, `v`, `kd`, `color`, `specular`, `shininess` and
+    /// `reaching`.
+    fn light_intensity(&self) -> Result<Call, String> {
+        Ok(Call::LightIntensity(LightAtPoint {
+            n: self.vector("n")?,
+            l: self.vector("l")?,
+            v: self.vector("v")?,
+            kd: self.number("kd")?,
+            color: self.vector("color")?,
+            specular: self.number("specular")?,
+            shininess: self.number("shininess")?,
+            reaching: self.vector("reaching")?,
+        }))
+    }
+
+    /// `shoots_shadow_ray`'s: `n` and `l`.
+    fn shoots_shadow_ray(&self) -> Result<Call, String> {
+        Ok(Call::ShootsShadowRay {
+            n: self.vector("n")?,
+            l: self.vector("l")?,
+        })
+    }
+
+    /// `shadow_ray`'s: `origin` and `light`.
+    fn shadow_ray(&self) -> Result<Call, String> {
+        Ok(Call::ShadowRay {
+            origin: self.vector("origin")?,
+            light: self.vector("light")?,
+        })
+    }
+
+    /// `shadow_filter`'s: `kt`.
+    fn shadow_filter(&self) -> Result<Call, String> {
+        Ok(Call::ShadowFilter {
+            kt: self.number("kt")?,
+        })
+    }
+
+    /// `reflect`'s: `d` and `n`.
+    fn reflect(&self) -> Result<Call, String> {
+        Ok(Call::Reflect {
+            d: self.vector("d")?,
+            n: self.vector("n")?,
+        })
+    }
+
+    /// `refract`'s: `d`, `n`, `eta_i` and `eta_t`.
+    fn refract(&self) -> Result<Call, String> {
+        Ok(Call::Refract {
+            d: self.vector("d")?,
+            n: self.vector("n")?,
+            eta_i: self.number("eta_i")?,
+            eta_t: self.number("eta_t")?,
+        })
+    }
+
+    /// `weights`'s: `weight`, `ks` and `kt`.
+    fn weights(&self) -> Result<Call, String> {
+        Ok(Call::Weights {
+            weight: self.number("weight")?,
+            ks: self.number("ks")?,
+            kt: self.number("kt")?,
+        })
+    }
+
+    /// `combine`'s: `il`, `ks`, `is`, `kt` and `it`.
+    fn combine(&self) -> Result<Call, String> {
+        Ok(Call::Combine {
+            il: self.vector("il")?,
+            ks: self.number("ks")?,
+            is: self.vector("is")?,
+            kt: self.number("kt")?,
+            it: self.vector("it")?,
+        })
     }
 }
 
