@@ -156,6 +156,98 @@ pub fn quantity_of(call: &Call) -> &'static str {
     }
 }
 
+/// One answer judged against the reference's: the call, both answers, whether the inputs
+/// are inside the band where rounding decides a yes/no answer, and the tolerance of the
+/// answer's quantity.
+struct Judge<'a> {
+    call: &'a Call,
+    yours: &'a Answer,
+    reference: &'a Answer,
+    either: bool,
+    /// The quantity the answer is.
+    quantity: &'static str,
+    /// The `k` of its tolerance.
+    k: f64,
+    /// Its scale for the call's inputs.
+    scale: f64,
+}
+
+impl Judge<'_> {
+    /// Wrong in `quantity` (by `detail`), with a hint when the answer is a common mistake's.
+    fn wrong(&self, quantity: &str, detail: String) -> Verdict {
+        Verdict::Wrong(Wrong {
+            quantity: quantity.to_string(),
+            yours: self.yours.text(),
+            reference: self.reference.text(),
+            detail,
+            hint: hints::hint(self.call, self.yours, self.reference),
+        })
+    }
+
+    /// By how much a difference `d` is past the tolerance `k · u · scale`, as a report says
+    /// it; `None` within the tolerance.
+    fn past_tolerance(&self, d: f64) -> Option<String> {
+        let bound = self.k * UNIT_ROUNDOFF * self.scale;
+        if d <= bound {
+            None
+        } else {
+            Some(format!(
+                "|Δ| = {d:.3e} > tolerance {bound:.3e} ({} u × {:.4})",
+                self.k, self.scale
+            ))
+        }
+    }
+
+    /// Right when the difference `d` is within the tolerance, else wrong by it.
+    fn within(&self, d: f64) -> Verdict {
+        self.past_tolerance(d)
+            .map_or(Verdict::Right, |detail| self.wrong(self.quantity, detail))
+    }
+
+    /// Right when the answer is `valid` (a number) and the difference `d` is within the
+    /// tolerance.
+    fn valid_within(&self, valid: bool, d: f64) -> Verdict {
+        match self.past_tolerance(d) {
+            None if valid => Verdict::Right,
+            None => self.wrong(self.quantity, String::new()),
+            Some(detail) => self.wrong(self.quantity, detail),
+        }
+    }
+
+    /// An answer that may be none (a miss, no refracted ray): two values are right within
+    /// the tolerance of their `difference`; none against a value, or a `valid` value
+    /// against none, is right inside the band only.
+    fn optional<T: Copy>(
+        &self,
+        yours: Option<T>,
+        reference: Option<T>,
+        valid: impl Fn(T) -> bool,
+        difference: impl Fn(T, T) -> f64,
+    ) -> Verdict {
+        match (yours, reference) {
+            (Some(a), Some(b)) => self.within(difference(a, b)),
+            (None, None) => Verdict::Right,
+            (Some(a), None) if self.either && valid(a) => Verdict::Right,
+            (None, Some(_)) if self.either => Verdict::Right,
+            _ => self.wrong(self.quantity, String::new()),
+        }
+    }
+
+    /// A yes/no answer: the reference's, or either inside the band; a shadow ray shot where
+    /// the lecture needs none is a note.
+    fn decision(&self, yours: bool, reference: bool) -> Verdict {
+        match (yours, reference) {
+            _ if yours == reference || self.either => Verdict::Right,
+            (true, false) => Verdict::Note(format!(
+                "{}: a shadow ray is shot although N · L ≤ 0; the light is behind the surface, \
+                 so the lecture needs none (slide 24). It changes no colour, but costs a ray.",
+                self.call.short()
+            )),
+            _ => self.wrong(self.quantity, String::new()),
+        }
+    }
+}
+
 /// Compares `yours` with `reference`, the answers to `call`; `either` marks inputs inside
 /// the band where a yes/no answer is rounding's to decide.
 #[must_use]
@@ -167,83 +259,47 @@ pub fn compare(
     tolerance: &Tolerance,
 ) -> Verdict {
     let quantity = quantity_of(call);
-    let wrong = |quantity: &str, detail: String| {
-        Verdict::Wrong(Wrong {
-            quantity: quantity.to_string(),
-            yours: yours.text(),
-            reference: reference.text(),
-            detail,
-            hint: hints::hint(call, yours, reference),
-        })
+    let judge = Judge {
+        call,
+        yours,
+        reference,
+        either,
+        quantity,
+        k: tolerance.k(quantity),
+        scale: scale(call),
     };
-    let bound = tolerance.k(quantity) * UNIT_ROUNDOFF * scale(call);
-    let within = |d: f64| {
-        if d <= bound {
-            None
-        } else {
-            Some(format!(
-                "|Δ| = {d:.3e} > tolerance {bound:.3e} ({} u × {:.4})",
-                tolerance.k(quantity),
-                scale(call)
-            ))
-        }
-    };
+    let wrong = |quantity: &str, detail: String| judge.wrong(quantity, detail);
     match (yours, reference) {
-        (Answer::Hit(a), Answer::Hit(b)) => match (a, b) {
-            (Some(a), Some(b)) => match within(if a.is_nan() {
-                f64::INFINITY
-            } else {
-                (a - b).abs()
-            }) {
-                None => Verdict::Right,
-                Some(detail) => wrong(quantity, detail),
+        (Answer::Hit(a), Answer::Hit(b)) => judge.optional(
+            *a,
+            *b,
+            |t| t.is_finite() && t > 0.0,
+            // A NaN is as far from the reference's t as can be.
+            |a, b| {
+                if a.is_nan() {
+                    f64::INFINITY
+                } else {
+                    (a - b).abs()
+                }
             },
-            (None, None) => Verdict::Right,
-            (Some(a), None) if either && a.is_finite() && *a > 0.0 => Verdict::Right,
-            (None, Some(_)) if either => Verdict::Right,
-            _ => wrong(quantity, String::new()),
-        },
+        ),
         (Answer::Vector(a), Answer::Vector(b)) | (Answer::Color(a), Answer::Color(b)) => {
-            match within(distance(*a, *b)) {
-                None => Verdict::Right,
-                Some(detail) => wrong(quantity, detail),
-            }
+            judge.within(distance(*a, *b))
         }
-        (Answer::Direction(a), Answer::Direction(b)) => match (a, b) {
-            (Some(a), Some(b)) => match within(distance(*a, *b)) {
-                None => Verdict::Right,
-                Some(detail) => wrong(quantity, detail),
-            },
-            (None, None) => Verdict::Right,
-            (Some(a), None) if either && is_finite3(*a) && (a.length() - 1.0).abs() < 1e-9 => {
-                Verdict::Right
-            }
-            (None, Some(_)) if either => Verdict::Right,
-            _ => wrong(quantity, String::new()),
-        },
-        (Answer::Flag(a), Answer::Flag(b)) => match (a, b) {
-            _ if a == b || either => Verdict::Right,
-            (true, false) => Verdict::Note(format!(
-                "{}: a shadow ray is shot although N · L ≤ 0; the light is behind the surface, \
-                 so the lecture needs none (slide 24). It changes no colour, but costs a ray.",
-                call.short()
-            )),
-            _ => wrong(quantity, String::new()),
-        },
+        (Answer::Direction(a), Answer::Direction(b)) => judge.optional(
+            *a,
+            *b,
+            |d| is_finite3(d) && (d.length() - 1.0).abs() < 1e-9,
+            distance,
+        ),
+        (Answer::Flag(a), Answer::Flag(b)) => judge.decision(*a, *b),
         (Answer::ShadowRay(a), Answer::ShadowRay(b)) => shadow_ray(call, a, b, tolerance, &wrong),
         (Answer::Point(origin), Answer::Point(_)) => spawn_origin(call, *origin, &wrong),
-        (Answer::Number(a), Answer::Number(b)) => match within((a - b).abs()) {
-            None if a.is_finite() => Verdict::Right,
-            None => wrong(quantity, String::new()),
-            Some(detail) => wrong(quantity, detail),
-        },
-        (Answer::Weights(a, b), Answer::Weights(c, d)) => {
-            match within((a - c).abs().max((b - d).abs())) {
-                None if a.is_finite() && b.is_finite() => Verdict::Right,
-                None => wrong(quantity, String::new()),
-                Some(detail) => wrong(quantity, detail),
-            }
-        }
+        (Answer::Number(a), Answer::Number(b)) => judge.valid_within(a.is_finite(), (a - b).abs()),
+        (Answer::Weights(a, b), Answer::Weights(c, d)) => judge.valid_within(
+            a.is_finite() && b.is_finite(),
+            (a - c).abs().max((b - d).abs()),
+        ),
         _ => wrong(quantity, "the answer is of another kind".to_string()),
     }
 }
