@@ -50,7 +50,7 @@ fn assert_faithful(e: &Explanation) {
                 c.formula,
                 f.id
             );
-            assert_eq!(c.source, f.source.to_string(), "{}", f.id);
+            assert_eq!(c.source, f.source_of(&c.formula).to_string(), "{}", f.id);
         }
     }
 }
