@@ -13,8 +13,11 @@ fn all() -> Vec<Figure> {
         .expect("lesson 2's scene loads");
     let camera = whitted::scene::load(&root().join("scenes/lessons/01-camera.json"))
         .expect("lesson 1's scene loads");
+    let polygon = whitted::scene::load(&root().join("scenes/lessons/03-polygon.json"))
+        .expect("lesson 3's scene loads");
     vec![
         figures::camera_axes(&camera),
+        figures::polygon_edges(&polygon).expect("lesson 3's scene has a polygon"),
         figures::refraction_geometry(),
         figures::sphere_roots(&sphere).expect("lesson 2's first object is a sphere"),
     ]

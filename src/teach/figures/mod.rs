@@ -5,6 +5,7 @@
 //! byte.
 
 mod camera;
+mod polygon;
 mod refraction;
 mod roots;
 mod svg;
@@ -33,6 +34,31 @@ pub fn camera_axes(scene: &Scene) -> Figure {
         name: "01-camera-axes.svg",
         svg: camera::figure(&scene.camera),
     }
+}
+
+/// The edge tests of lesson 3 (`scenes/lessons/03-polygon.json`) drawn in the plane of its
+/// first polygon, the triangle: the points `pt` of pixels `(103, 67)` (inside), `(103, 15)`
+/// (beyond the top vertex) and `(91, 25)` (beside it). `None` when the scene has no
+/// polygon.
+#[must_use]
+pub fn polygon_edges(scene: &Scene) -> Option<Figure> {
+    let polygon = scene.objects.iter().find_map(|o| match &o.shape {
+        crate::geometry::Shape::Polygon(p) => Some(p),
+        _ => None,
+    })?;
+    let rays: Vec<(String, Ray)> = [(103, 67), (103, 15), (91, 25)]
+        .into_iter()
+        .map(|(x, y): (u32, u32)| {
+            let ray = scene
+                .camera
+                .viewing_ray(f64::from(x) + 0.5, f64::from(y) + 0.5);
+            (format!("pixel ({x}, {y})"), ray)
+        })
+        .collect();
+    Some(Figure {
+        name: "03-polygon-edges.svg",
+        svg: polygon::figure(polygon, &rays),
+    })
 }
 
 /// Slide 26's figure: air to glass at 45°, glass to air at 50°.

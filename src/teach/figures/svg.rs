@@ -137,6 +137,23 @@ impl Canvas {
         );
     }
 
+    /// Starts a group drawn only inside the rectangle at `corner` of `size`, framed in
+    /// grey; [`Canvas::end_clip`] ends it.
+    pub(super) fn begin_clip(&mut self, id: &str, corner: (f64, f64), size: (f64, f64)) {
+        let _ = writeln!(
+            self.out,
+            "<clipPath id=\"{id}\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" \
+             height=\"{:.1}\"/></clipPath>\n<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" \
+             height=\"{:.1}\" stroke=\"{GREY}\" fill=\"none\"/>\n<g clip-path=\"url(#{id})\">",
+            corner.0, corner.1, size.0, size.1, corner.0, corner.1, size.0, size.1
+        );
+    }
+
+    /// Ends the group [`Canvas::begin_clip`] started.
+    pub(super) fn end_clip(&mut self) {
+        self.out.push_str("</g>\n");
+    }
+
     /// The finished document.
     pub(super) fn finish(mut self) -> String {
         self.out.push_str("</svg>\n");
