@@ -7,7 +7,7 @@ mod support;
 use std::path::Path;
 use std::sync::{Arc, Barrier};
 
-use support::{request, scratch, try_request, whitted, Served};
+use support::{scratch, try_request, whitted, Served};
 
 fn glass() -> Served {
     Served::start(Path::new("scenes/glass-cube.json"), &[])
@@ -249,14 +249,7 @@ fn only_the_built_in_files_and_computed_results_are_served() {
     )
     .unwrap();
     assert_eq!(foreign.status, 403);
-    let local = try_request(
-        &server.addr,
-        "GET",
-        "/api/status",
-        None,
-        &[("Host", "localhost:1234")],
-    )
-    .unwrap();
+    let local = server.send("GET", "/api/status", &[("Host", "localhost:1234")]);
     assert_eq!(local.status, 200);
 }
 
@@ -289,9 +282,12 @@ fn fifty_requests_at_once_are_all_answered() {
         .into_iter()
         .map(|path| {
             let (addr, barrier) = (server.addr.clone(), Arc::clone(&barrier));
+            let token = server.token.clone();
             std::thread::spawn(move || {
                 barrier.wait();
-                let answer = request(&addr, "GET", &path, None);
+                let answer =
+                    try_request(&addr, "GET", &path, None, &[("X-Whitted-Session", &token)])
+                        .unwrap();
                 (path, answer.status, answer.body.len())
             })
         })
@@ -356,4 +352,159 @@ fn the_cuts_view_counts_the_glass_cubes_total_internal_reflections() {
         rays["scale"]["max"].as_u64(),
         "the costliest pixel's rays"
     );
+}
+
+/// A raw request without the page's token, with `headers`.
+fn raw(server: &Served, method: &str, path: &str, headers: &[(&str, &str)]) -> support::Answer {
+    try_request(&server.addr, method, path, None, headers).unwrap()
+}
+
+#[test]
+fn the_api_answers_only_a_page_session_and_changes_come_only_from_its_origin() {
+    let server = glass();
+    // No token, a wrong one: 403, and no work done.
+    let none = raw(&server, "GET", "/api/status", &[]);
+    assert_eq!(none.status, 403);
+    assert_eq!(none.json()["code"], "session");
+    let wrong = raw(
+        &server,
+        "GET",
+        "/api/tree?x=160&y=60",
+        &[("X-Whitted-Session", "0123456789abcdef0123456789abcdef")],
+    );
+    assert_eq!(wrong.status, 403);
+    assert!(wrong.json()["error"].as_str().unwrap().contains("reload"));
+    // A no-cors POST from a page on another local origin: no token, refused.
+    let cross = raw(
+        &server,
+        "POST",
+        "/api/render?slot=0&samples=16&max_depth=64",
+        &[
+            ("Origin", "http://127.0.0.1:9"),
+            ("Sec-Fetch-Site", "same-site"),
+        ],
+    );
+    assert_eq!(cross.status, 403);
+    // Even with the token, a state change must come from this origin.
+    let origin = format!("http://{}", server.addr);
+    for headers in [
+        vec![("Origin", "http://127.0.0.1:9")],
+        vec![("Origin", "null")],
+        vec![("Sec-Fetch-Site", "cross-site")],
+        vec![("Origin", origin.as_str()), ("Sec-Fetch-Site", "same-site")],
+    ] {
+        let answer = server.send("POST", "/api/render?slot=0&samples=16", &headers);
+        assert_eq!(answer.status, 403, "{headers:?}: {}", answer.text());
+    }
+    let before = server.get("/api/status").json()["slots"][0]["generation"].clone();
+    let ours = server.send(
+        "POST",
+        "/api/render?slot=0&max_depth=2",
+        &[("Origin", &origin), ("Sec-Fetch-Site", "same-origin")],
+    );
+    assert_eq!(ours.status, 200, "{}", ours.text());
+    let after = server.get("/api/status").json()["slots"][0]["generation"].clone();
+    assert_eq!(after.as_u64(), before.as_u64().map(|g| g + 1));
+    // An <img> or fetch of the page from elsewhere opens no session (it would push out
+    // the user's); a page of its own does.
+    let image = raw(&server, "GET", "/", &[("Sec-Fetch-Dest", "image")]);
+    assert_eq!(image.status, 403);
+    let page = raw(&server, "GET", "/", &[("Sec-Fetch-Dest", "document")]);
+    assert_eq!(page.status, 200);
+    let token = support::page_token(&page.text());
+    assert_eq!(token.len(), 32);
+    assert_ne!(token, server.token);
+    assert!(
+        page.header("set-cookie").is_none(),
+        "the token is never a cookie"
+    );
+}
+
+#[test]
+fn listening_on_every_address_keeps_the_token_and_origin_rules() {
+    let server = Served::start(
+        Path::new("scenes/lessons/02-sphere.json"),
+        &["--host", "0.0.0.0"],
+    );
+    assert_eq!(raw(&server, "GET", "/api/status", &[]).status, 403);
+    assert_eq!(server.get("/api/status").status, 200);
+    let cross = server.send(
+        "POST",
+        "/api/render?slot=0",
+        &[("Origin", "http://192.168.1.9:8017")],
+    );
+    assert_eq!(cross.status, 403);
+    assert_eq!(server.post("/api/render?slot=0").status, 200);
+}
+
+#[test]
+fn each_page_session_has_its_own_renders() {
+    let server = glass();
+    let a = server.render("max_depth=3");
+    let other = server.another();
+    let b = other.render("max_depth=1");
+    assert_eq!(b["settings"]["max_depth"], 1);
+    let a_now = server.get("/api/status").json()["slots"][0].clone();
+    assert_eq!(a_now["generation"], a["generation"]);
+    assert_eq!(
+        a_now["settings"]["max_depth"], 3,
+        "B's render left A's alone"
+    );
+}
+
+#[test]
+fn slow_and_stuck_clients_leave_the_page_answered() {
+    use std::io::Write;
+    let server = glass();
+    let started = std::time::Instant::now();
+    // Four sockets that announce a 10 GiB body and send none: refused at once.
+    let mut huge = Vec::new();
+    for _ in 0..4 {
+        let mut s = std::net::TcpStream::connect(&server.addr).unwrap();
+        write!(
+            s,
+            "POST /api/render?slot=0 HTTP/1.1\r\nHost: {}\r\nX-Whitted-Session: {}\r\nContent-Length: 10737418240\r\n\r\n",
+            server.addr, server.token
+        )
+        .unwrap();
+        huge.push(s);
+    }
+    // Four that send half a request and stop, four that ask for costly trees and never
+    // read their answers.
+    let mut stuck = Vec::new();
+    for i in 0..8 {
+        let mut s = std::net::TcpStream::connect(&server.addr).unwrap();
+        if i < 4 {
+            write!(s, "GET /api/status HTTP/1.1\r\nHost: {}\r\n", server.addr).unwrap();
+        } else {
+            write!(
+                s,
+                "GET /api/tree?x={}&y=60&samples=16&aa=adaptive&aa_depth=4 HTTP/1.1\r\nHost: {}\r\nX-Whitted-Session: {}\r\n\r\n",
+                150 + i,
+                server.addr,
+                server.token
+            )
+            .unwrap();
+        }
+        stuck.push(s);
+    }
+    let page = server.another();
+    let t = std::time::Instant::now();
+    assert_eq!(page.get("/api/status").status, 200);
+    let tree = page.get("/api/tree?x=160&y=60");
+    assert_eq!(tree.status, 200);
+    println!(
+        "with 12 slow clients: status and a click answered in {:.0} ms",
+        t.elapsed().as_secs_f64() * 1000.0
+    );
+    for mut s in huge {
+        use std::io::Read;
+        s.set_read_timeout(Some(std::time::Duration::from_secs(5)))
+            .unwrap();
+        let mut head = [0u8; 12];
+        s.read_exact(&mut head).unwrap();
+        assert_eq!(&head, b"HTTP/1.1 413", "a huge body is refused at once");
+    }
+    assert!(started.elapsed() < std::time::Duration::from_secs(60));
+    drop(stuck);
 }

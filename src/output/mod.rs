@@ -1,7 +1,9 @@
-//! Outputs: the PNG of a render, the ray tree as text, JSON and SVG, statistics.
+//! Outputs: the PNG of a render, the ray tree as text, JSON, SVG and a page of its own
+//! (HTML), statistics.
 //! Every file is written atomically ([`atomic::write_atomic`]).
 
 pub mod atomic;
+pub mod html;
 pub mod json;
 pub mod mark;
 pub mod png;

@@ -124,6 +124,7 @@ pub struct Progress {
 #[derive(Debug)]
 struct Shared {
     generation: AtomicU64,
+    stopped: std::sync::atomic::AtomicBool,
     mailbox: Mutex<Option<(u64, Job)>>,
     wake: Condvar,
     frame: Mutex<Option<Frame>>,
@@ -143,6 +144,7 @@ impl Slot {
     pub fn start(index: usize) -> std::io::Result<Self> {
         let shared = Arc::new(Shared {
             generation: AtomicU64::new(0),
+            stopped: std::sync::atomic::AtomicBool::new(false),
             mailbox: Mutex::new(None),
             wake: Condvar::new(),
             frame: Mutex::new(None),
@@ -157,6 +159,9 @@ impl Slot {
                         .lock()
                         .unwrap_or_else(PoisonError::into_inner);
                     loop {
+                        if worker.stopped.load(Ordering::SeqCst) {
+                            return;
+                        }
                         if let Some(next) = mailbox.take() {
                             break next;
                         }
@@ -187,6 +192,18 @@ impl Slot {
             .unwrap_or_else(PoisonError::into_inner) = Some((generation, job));
         self.shared.wake.notify_one();
         generation
+    }
+
+    /// Stops the render under way and ends the slot's thread.
+    pub fn stop(&self) {
+        self.shared.stopped.store(true, Ordering::SeqCst);
+        self.shared.generation.fetch_add(1, Ordering::SeqCst);
+        let _mailbox = self
+            .shared
+            .mailbox
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        self.shared.wake.notify_one();
     }
 
     fn lock_frame(&self) -> std::sync::MutexGuard<'_, Option<Frame>> {

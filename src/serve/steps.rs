@@ -11,7 +11,7 @@ use std::collections::HashSet;
 
 use crate::record::raytree::{PixelTree, RayNode};
 use crate::teach::diff::ray_label;
-use crate::teach::explain::{explain, Explanation};
+use crate::teach::explain::{explain, explain_folded, Explanation};
 use crate::tracer::Tracer;
 
 /// Where a node stands: its path as `explain` names it, and its parent's.
@@ -87,18 +87,63 @@ fn pruned(tree: &PixelTree, keep: &HashSet<u32>, id: u32) -> PixelTree {
     out
 }
 
+/// Scenes of at most this many objects have every test written out, as `whitted
+/// explain` does; in larger ones the tests of the objects a ray misses are folded.
+pub const FOLD_ABOVE: usize = 8;
+/// The most tests of missed objects listed on demand ([`Misses::Listed`]).
+pub const MAX_LISTED_MISSES: usize = 300;
+
+/// How a ray's tests of the objects it misses are shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Misses {
+    /// Counted in one step ("7380 other objects missed"), in scenes of more than
+    /// [`FOLD_ABOVE`] objects; the tests of the objects it meets come first.
+    Folded,
+    /// Listed, up to [`MAX_LISTED_MISSES`].
+    Listed,
+}
+
 /// The steps of node `id` of `tree` (a pixel of `tracer`'s scene), as `whitted explain
-/// --ray ID` prints them, or `None` if the tree has no such node.
+/// --ray ID` prints them (the missed tests as `misses` says), or `None` if the tree has no
+/// such node.
 #[must_use]
-pub fn node_steps(tracer: &Tracer<'_>, tree: &PixelTree, id: u32) -> Option<Explanation> {
+pub fn node_steps(
+    tracer: &Tracer<'_>,
+    tree: &PixelTree,
+    id: u32,
+    misses: Misses,
+) -> Option<Explanation> {
     let places = ray_paths(tree);
     let place = places.iter().find(|p| p.node.id == id)?;
     let mut keep: HashSet<u32> = place.ancestors.iter().copied().collect();
     keep.insert(id);
-    let mut explanation = explain(tracer, &pruned(tree, &keep, id));
+    let pruned = pruned(tree, &keep, id);
+    let mut explanation = match misses {
+        _ if tracer.scene.objects.len() <= FOLD_ABOVE => explain(tracer, &pruned),
+        Misses::Folded => explain_folded(tracer, &pruned, 0),
+        Misses::Listed => explain_folded(tracer, &pruned, MAX_LISTED_MISSES),
+    };
     // The ray count of the whole tree, not of the pruned one.
     explanation.rays = u32::try_from(places.len()).unwrap_or(u32::MAX);
     explanation.ray(tree, id).ok()
+}
+
+/// Every node of `tree` with its steps, folded, for the file `whitted trace --html`
+/// writes: the first `most` rays (in the order of their ids).
+#[must_use]
+pub fn all_steps(tracer: &Tracer<'_>, tree: &PixelTree, most: usize) -> Vec<(u32, String)> {
+    let whole = if tracer.scene.objects.len() <= FOLD_ABOVE {
+        explain(tracer, tree)
+    } else {
+        explain_folded(tracer, tree, 0)
+    };
+    tree.nodes()
+        .take(most)
+        .filter_map(|n| {
+            let one = whole.clone().ray(tree, n.id).ok()?;
+            Some((n.id, crate::teach::explain::to_text(&one)))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -134,7 +179,7 @@ mod tests {
         let tracer = Tracer::new(&scene);
         for place in ray_paths(&tree) {
             let id = place.node.id;
-            let steps = node_steps(&tracer, &tree, id).unwrap();
+            let steps = node_steps(&tracer, &tree, id, Misses::Folded).unwrap();
             let full = explain(&tracer, &tree).ray(&tree, id).unwrap();
             assert!(!steps.steps.is_empty(), "#{id} has steps");
             assert_eq!(
@@ -143,6 +188,37 @@ mod tests {
                 "#{id}"
             );
         }
-        assert!(node_steps(&tracer, &tree, 99).is_none());
+        assert!(node_steps(&tracer, &tree, 99, Misses::Folded).is_none());
+    }
+
+    #[test]
+    fn in_a_large_scene_the_missed_tests_are_counted_and_listed_on_demand() {
+        let scene = crate::scene::load(std::path::Path::new("scenes/spd/balls3.nff")).unwrap();
+        let tracer = Tracer::new(&scene);
+        let tree = trace_pixels(&tracer, &[(256, 256)]).remove(0);
+        let n = scene.objects.len();
+        let folded =
+            crate::teach::explain::to_text(&node_steps(&tracer, &tree, 1, Misses::Folded).unwrap());
+        let hit = tree.samples[0]
+            .hit
+            .as_ref()
+            .expect("the middle of balls3 hits a ball");
+        assert!(folded.contains(&format!("\"{}\"", hit.object)), "{folded}");
+        let missed = folded
+            .lines()
+            .find_map(|l| {
+                l.split_once(" other objects missed")
+                    .map(|(a, _)| a.trim().to_string())
+            })
+            .expect("a count of the missed objects");
+        let count: usize = missed.rsplit(' ').next().unwrap().parse().unwrap();
+        assert!(count > 0 && count < n, "{count} of {n}");
+        let listed =
+            crate::teach::explain::to_text(&node_steps(&tracer, &tree, 1, Misses::Listed).unwrap());
+        assert!(listed.len() > folded.len() * 2);
+        assert!(listed.contains(&format!(
+            "{} other objects missed",
+            count - MAX_LISTED_MISSES
+        )));
     }
 }

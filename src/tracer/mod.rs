@@ -112,6 +112,10 @@ pub struct Tracer<'s> {
     built: Arc<OnceLock<(Accelerator, BuildInfo)>>,
 }
 
+/// A tracer's accelerator, shared by [`Tracer::with_shared_accel`].
+#[derive(Clone, Debug)]
+pub struct SharedAccel(Arc<OnceLock<(Accelerator, BuildInfo)>>, AccelChoice);
+
 impl<'s> Tracer<'s> {
     /// A tracer with robust kernels, one sample per pixel and the BVH.
     #[must_use]
@@ -148,6 +152,27 @@ impl<'s> Tracer<'s> {
             sampling: self.sampling,
             accel: self.accel,
             built: Arc::default(),
+        }
+    }
+
+    /// A handle on this tracer's accelerator (built or not yet), to give to
+    /// [`Tracer::with_shared_accel`].
+    #[must_use]
+    pub fn shared_accel(&self) -> SharedAccel {
+        SharedAccel(Arc::clone(&self.built), self.accel)
+    }
+
+    /// The same tracer using the accelerator of `shared`, built once for all: for a scene
+    /// with the same objects as the one `shared` came from (the same scene with other
+    /// limits or effects). A handle of another search is ignored.
+    #[must_use]
+    pub fn with_shared_accel(self, shared: &SharedAccel) -> Self {
+        if shared.1 != self.accel {
+            return self;
+        }
+        Self {
+            built: Arc::clone(&shared.0),
+            ..self
         }
     }
 

@@ -161,8 +161,34 @@ pub struct Served {
     _stdout: BufReader<ChildStdout>,
     /// The URL it printed.
     pub url: String,
+    /// The first page session's client.
+    pub client: Client,
+}
+
+/// A client of one page session of a server.
+#[derive(Clone, Debug)]
+pub struct Client {
     /// `127.0.0.1:PORT`.
     pub addr: String,
+    /// The token of the page session this client opened (`GET /`), sent with each request.
+    pub token: String,
+}
+
+impl std::ops::Deref for Served {
+    type Target = Client;
+    fn deref(&self) -> &Client {
+        &self.client
+    }
+}
+
+/// The page session token in the page's HTML (`<meta name="whitted-session">`).
+pub fn page_token(html: &str) -> String {
+    let key = "name=\"whitted-session\" content=\"";
+    let at = html
+        .find(key)
+        .unwrap_or_else(|| panic!("no session token in the page: {html}"));
+    let rest = &html[at + key.len()..];
+    rest[..rest.find('"').expect("the token ends")].to_string()
 }
 
 impl Served {
@@ -192,22 +218,51 @@ impl Served {
             .trim_start_matches("http://")
             .trim_end_matches('/')
             .to_string();
+        let token = page_token(&request(&addr, "GET", "/", None).text());
         Self {
             child,
             _stdout: stdout,
             url,
-            addr,
+            client: Client { addr, token },
         }
     }
 
-    /// `GET path`.
-    pub fn get(&self, path: &str) -> Answer {
-        request(&self.addr, "GET", path, None)
+    /// True while the process runs.
+    pub fn running(&mut self) -> bool {
+        matches!(self.child.try_wait(), Ok(None))
+    }
+}
+
+impl Client {
+    /// Opens one more page session, as a new tab does, and returns its token.
+    pub fn new_session(&self) -> String {
+        page_token(&request(&self.addr, "GET", "/", None).text())
     }
 
-    /// `POST path`.
+    /// A client of a new page session of the same server.
+    pub fn another(&self) -> Client {
+        Client {
+            addr: self.addr.clone(),
+            token: self.new_session(),
+        }
+    }
+
+    /// A request of this client's page session, with more headers.
+    pub fn send(&self, method: &str, path: &str, headers: &[(&str, &str)]) -> Answer {
+        let mut all = vec![("X-Whitted-Session", self.token.as_str())];
+        all.extend_from_slice(headers);
+        try_request(&self.addr, method, path, None, &all)
+            .unwrap_or_else(|e| panic!("{method} {path}: {e}"))
+    }
+
+    /// `GET path`, in this client's page session.
+    pub fn get(&self, path: &str) -> Answer {
+        self.send("GET", path, &[])
+    }
+
+    /// `POST path`, in this client's page session.
     pub fn post(&self, path: &str) -> Answer {
-        request(&self.addr, "POST", path, None)
+        self.send("POST", path, &[])
     }
 
     /// Starts a render in slot 0 with `settings` and waits until it is finished.
@@ -224,11 +279,6 @@ impl Served {
             std::thread::sleep(Duration::from_millis(10));
         }
         panic!("the render did not finish");
-    }
-
-    /// True while the process runs.
-    pub fn running(&mut self) -> bool {
-        matches!(self.child.try_wait(), Ok(None))
     }
 }
 

@@ -29,18 +29,26 @@ pub fn no_console_errors(session: &Session<'_>, when: &str) {
 /// Clicks pixel `(x, y)` of the image with the mouse and waits for its tree and steps;
 /// returns the page's click-to-tree time in milliseconds.
 pub fn click_pixel(session: &Session<'_>, x: u32, y: u32) -> f64 {
-    let canvas = session.find("#image-0");
-    let rect = session.execute(
-        "const c = document.getElementById('image-0'); const r = c.getBoundingClientRect();
-         return [r.width, r.height, c.width, c.height, window.whitted.timings.clickToTree.length];",
-        json!([]),
+    // The whole window position (mouse events carry whole CSS pixels) that the page maps
+    // to (x, y), found with the page's own formula: the picture may be drawn at any scale.
+    let at = session.execute(
+        "const [x, y] = arguments;
+         const c = document.getElementById('image-0');
+         c.scrollIntoView({ block: 'center', inline: 'nearest' });
+         const r = c.getBoundingClientRect();
+         const inside = (v, lo, size, n) => { for (const d of [0, 1, -1, 2, -2]) {
+             const p = Math.round(lo + (v + 0.5) * size / n) + d;
+             if (Math.floor((p - lo) * n / size) === v) return p; } return null; };
+         return [inside(x, r.left, r.width, c.width), inside(y, r.top, r.height, c.height),
+                 window.whitted.timings.clickToTree.length];",
+        json!([x, y]),
     );
-    let f = |i: usize| rect[i].as_f64().unwrap();
-    let (w, h, cw, ch) = (f(0), f(1), f(2), f(3));
-    let before = rect[4].as_u64().unwrap();
-    let dx = ((f64::from(x) + 0.5) * w / cw - w / 2.0).round() as i64;
-    let dy = ((f64::from(y) + 0.5) * h / ch - h / 2.0).round() as i64;
-    session.click_at(&canvas, dx, dy);
+    let before = at[2].as_u64().unwrap();
+    let (px, py) = (
+        at[0].as_i64().expect("a window position for the pixel"),
+        at[1].as_i64().expect("a window position for the pixel"),
+    );
+    session.click_in_window(px, py);
     let ms = session.wait_for(
         "the tree and steps of the clicked pixel",
         &format!(
@@ -85,6 +93,19 @@ pub fn shipped_scenes() -> Vec<PathBuf> {
     scenes
 }
 
+/// The Standard Procedural Databases scenes in `scenes/spd/`, sorted.
+pub fn spd_scenes() -> Vec<PathBuf> {
+    let root = crate::support::root();
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(root.join("scenes/spd"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "nff"))
+        .map(|p| p.strip_prefix(root).unwrap().to_path_buf())
+        .collect();
+    scenes.sort();
+    scenes
+}
+
 /// What opening one scene in the page took.
 #[derive(Debug)]
 pub struct SceneTiming {
@@ -100,15 +121,23 @@ pub struct SceneTiming {
     pub rays: u64,
     /// The best of three clicks on that pixel, from the click to its tree shown.
     pub click_ms: f64,
+    /// The longest task that kept the tab busy during the clicks (0 when none took more
+    /// than 50 ms).
+    pub longest_task_ms: f64,
 }
 
 /// Opens every shipped scene in the page and clicks its costliest pixel three times;
 /// checks that the page shows no error; prints and returns the timings.
 pub fn open_every_scene(session: &Session<'_>) -> Vec<SceneTiming> {
-    println!("scene                                   first render  render   pixel        rays  click-to-tree");
+    open_scenes(session, &shipped_scenes())
+}
+
+/// [`open_every_scene`] for the scenes `paths`.
+pub fn open_scenes(session: &Session<'_>, paths: &[PathBuf]) -> Vec<SceneTiming> {
+    println!("scene                                   first render  render   pixel        rays  click-to-tree  longest task");
     let mut timings = Vec::new();
-    for path in shipped_scenes() {
-        let server = Served::start(&path, &[]);
+    for path in paths {
+        let server = Served::start(path, &[]);
         session.goto(&server.url);
         wait_rendered(session, &server);
         let t = session.execute("return window.whitted.timings", json!([]));
@@ -118,9 +147,20 @@ pub fn open_every_scene(session: &Session<'_>) -> Vec<SceneTiming> {
             at[0].as_u64().unwrap() as u32,
             at[1].as_u64().unwrap() as u32,
         );
+        let tasks_before = session
+            .execute("return window.whitted.longTasks.length", json!([]))
+            .as_u64()
+            .unwrap_or(0);
         let click_ms = (0..3)
             .map(|_| click_pixel(session, pixel.0, pixel.1))
             .fold(f64::INFINITY, f64::min);
+        let longest_task_ms = session
+            .execute(
+                "return window.whitted.longTasks.slice(arguments[0]).reduce((m, t) => Math.max(m, t.ms), 0)",
+                json!([tasks_before]),
+            )
+            .as_f64()
+            .unwrap_or(0.0);
         let timing = SceneTiming {
             scene: path.clone(),
             first_render_ms: t["firstRender"].as_f64().unwrap(),
@@ -128,16 +168,18 @@ pub fn open_every_scene(session: &Session<'_>) -> Vec<SceneTiming> {
             pixel,
             rays: legend["scale"]["max"].as_f64().unwrap_or(0.0) as u64,
             click_ms,
+            longest_task_ms,
         };
         println!(
-            "{:<40} {:>8.0} ms {:>6.0} ms  ({:>3}, {:>3}) {:>6}  {:>8.1} ms",
+            "{:<40} {:>8.0} ms {:>6.0} ms  ({:>3}, {:>3}) {:>6}  {:>8.1} ms  {:>8.0} ms",
             path.display(),
             timing.first_render_ms,
             timing.render_ms,
             pixel.0,
             pixel.1,
             timing.rays,
-            timing.click_ms
+            timing.click_ms,
+            timing.longest_task_ms
         );
         no_console_errors(session, &path.display().to_string());
         // Leave the page before its server stops, so that it does not poll a closed port.

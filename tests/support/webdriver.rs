@@ -206,8 +206,25 @@ impl Session<'_> {
         );
     }
 
-    /// Moves the mouse to `(dx, dy)` CSS pixels from an element's centre and clicks.
-    pub fn click_at(&self, element: &str, dx: i64, dy: i64) {
+    /// Clicks at `(x, y)` CSS pixels of the window's viewport.
+    pub fn click_in_window(&self, x: i64, y: i64) {
+        self.command(
+            "POST",
+            "/actions",
+            Some(json!({"actions": [{
+                "type": "pointer", "id": "mouse", "parameters": {"pointerType": "mouse"},
+                "actions": [
+                    {"type": "pointerMove", "duration": 0, "origin": "viewport", "x": x, "y": y},
+                    {"type": "pointerDown", "button": 0},
+                    {"type": "pointerUp", "button": 0},
+                ],
+            }]})),
+        );
+        self.command("DELETE", "/actions", None);
+    }
+
+    /// Moves the mouse to `(dx, dy)` CSS pixels from an element's centre, without a click.
+    pub fn hover_at(&self, element: &str, dx: i64, dy: i64) {
         self.command(
             "POST",
             "/actions",
@@ -215,12 +232,62 @@ impl Session<'_> {
                 "type": "pointer", "id": "mouse", "parameters": {"pointerType": "mouse"},
                 "actions": [
                     {"type": "pointerMove", "duration": 0, "origin": {ELEMENT: element}, "x": dx, "y": dy},
-                    {"type": "pointerDown", "button": 0},
-                    {"type": "pointerUp", "button": 0},
                 ],
             }]})),
         );
         self.command("DELETE", "/actions", None);
+    }
+
+    /// Presses keys on whatever has the focus (`\u{E004}` Tab, `\u{E007}` Enter,
+    /// `\u{E012}`–`\u{E015}` the arrows left, up, right, down).
+    pub fn keys(&self, text: &str) {
+        let mut actions = Vec::new();
+        for c in text.chars() {
+            actions.push(json!({"type": "keyDown", "value": c.to_string()}));
+            actions.push(json!({"type": "keyUp", "value": c.to_string()}));
+        }
+        self.command(
+            "POST",
+            "/actions",
+            Some(json!({"actions": [{"type": "key", "id": "keyboard", "actions": actions}]})),
+        );
+        self.command("DELETE", "/actions", None);
+    }
+
+    /// Resizes the window (its outer size).
+    pub fn set_size(&self, width: u32, height: u32) {
+        self.command(
+            "POST",
+            "/window/rect",
+            Some(json!({"width": width, "height": height})),
+        );
+    }
+
+    /// Opens a new tab and returns its handle.
+    pub fn new_tab(&self) -> String {
+        let value = self.command("POST", "/window/new", Some(json!({"type": "tab"})));
+        value["handle"]
+            .as_str()
+            .expect("a window handle")
+            .to_string()
+    }
+
+    /// The handle of the current tab.
+    pub fn tab(&self) -> String {
+        self.command("GET", "/window", None)
+            .as_str()
+            .expect("a window handle")
+            .to_string()
+    }
+
+    /// Switches to the tab `handle`.
+    pub fn switch_to(&self, handle: &str) {
+        self.command("POST", "/window", Some(json!({ "handle": handle })));
+    }
+
+    /// Closes the current tab.
+    pub fn close_tab(&self) {
+        self.command("DELETE", "/window", None);
     }
 
     /// Empties an input.

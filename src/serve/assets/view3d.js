@@ -1,8 +1,9 @@
-// The scene view: the scene's spheres, polygons and lights and the selected pixel's rays,
-// drawn on a 2D canvas with a perspective projection of its own. It starts at the scene's
-// camera, so that it looks like the render; dragging orbits around the scene, the wheel
-// zooms and a double-click goes back to the camera. The selected ray is drawn thick, its
-// ancestors less so.
+// The scene view: the scene's objects and lights and the selected pixel's rays, drawn on
+// a 2D canvas with a perspective projection of its own. A scene of many objects is drawn
+// as its bounding box and the objects the pixel's rays meet, not every object. It
+// starts at the scene's camera, so that it looks like the render; dragging (or the arrow
+// keys) orbits around the scene, the wheel (or + and −) zooms and a double-click (or 0)
+// goes back to the camera. The selected ray and its path from the eye are drawn thick.
 'use strict';
 
 window.WhittedView3D = (function () {
@@ -29,23 +30,17 @@ window.WhittedView3D = (function () {
     let handed = 1;    // +1 when the scene's camera right is forward × y
     let extent = 1;
     let queued = false;
+    let touched = new Map();   // the objects the pixel's rays meet, by index
+    let box = null;            // the scene's bounds [lo, hi]
 
     function setScene(s) {
       const first = scene === null;
       scene = s;
-      const points = [s.camera.eye];
-      for (const o of s.objects) {
-        if (o.kind === 'sphere') {
-          points.push(sub(o.center, [o.radius, o.radius, o.radius]), add(o.center, [o.radius, o.radius, o.radius]));
-        } else if (o.kind === 'tube') {
-          points.push(...ring(o, 0, 8), ...ring(o, 1, 8));
-        } else {
-          points.push(...o.vertices);
-        }
-      }
-      for (const l of s.lights) points.push(l.position);
-      const lo = [0, 1, 2].map((i) => Math.min(...points.map((p) => p[i])));
-      const hi = [0, 1, 2].map((i) => Math.max(...points.map((p) => p[i])));
+      // The server's bounds of every object, the lights and the eye (a loop, never a
+      // spread of every point into Math.min, which overflows the stack on big scenes).
+      const lo = [...s.bounds[0]], hi = [...s.bounds[1]];
+      for (let i = 0; i < 3; i++) if (!(lo[i] <= hi[i])) { lo[i] = s.camera.eye[i] - 1; hi[i] = s.camera.eye[i] + 1; }
+      box = [lo, hi];
       extent = Math.max(1e-6, len(sub(hi, lo)));
       const f = norm(s.camera.forward);
       const centre = mul(add(lo, hi), 0.5);
@@ -79,7 +74,13 @@ window.WhittedView3D = (function () {
       return out;
     }
 
-    function setTree(t, id) { tree = t; selected = id; draw(); }
+    function setTree(t, id, objects) {
+      tree = t;
+      selected = id;
+      if (objects) { touched = new Map(); addObjects(objects); }
+      draw();
+    }
+    function addObjects(objects) { for (const o of objects || []) touched.set(o.index, o); draw(); }
     function select(id) { selected = id; draw(); }
 
     function basis() {
@@ -154,9 +155,19 @@ window.WhittedView3D = (function () {
       return s;
     }
 
+    function drawBox(b) {
+      const [lo, hi] = box;
+      const corner = (i) => [i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]];
+      for (let i = 0; i < 8; i++) {
+        for (const bit of [1, 2, 4]) if (!(i & bit)) line(b, corner(i), corner(i | bit), 'rgba(113, 113, 122, 0.5)', 1, [3, 3]);
+      }
+    }
+
     function drawObjects(b) {
       const items = [];
-      for (const o of scene.objects) {
+      const all = scene.objects_listed ? scene.objects : [...touched.values()];
+      if (!scene.objects_listed) drawBox(b);
+      for (const o of all) {
         if (o.kind === 'sphere') {
           const c = toCamera(b, o.center);
           items.push({ z: c[2], draw: () => {
@@ -299,8 +310,29 @@ window.WhittedView3D = (function () {
       draw();
     }, { passive: false });
     canvas.addEventListener('dblclick', () => { if (home) { view = { ...home }; draw(); } });
+    canvas.addEventListener('keydown', (e) => {
+      if (!view) return;
+      const turn = e.shiftKey ? 0.25 : 0.08;
+      const keys = {
+        ArrowLeft: () => { view.yaw += turn; },
+        ArrowRight: () => { view.yaw -= turn; },
+        ArrowUp: () => { view.pitch = Math.min(1.5, view.pitch + turn); },
+        ArrowDown: () => { view.pitch = Math.max(-1.5, view.pitch - turn); },
+        '+': () => { view.dist = Math.max(extent * 0.01, view.dist / 1.15); },
+        '=': () => { view.dist = Math.max(extent * 0.01, view.dist / 1.15); },
+        '-': () => { view.dist = Math.min(extent * 20, view.dist * 1.15); },
+        '0': () => { view = { ...home }; },
+        Home: () => { view = { ...home }; },
+      };
+      if (!keys[e.key]) return;
+      e.preventDefault();
+      keys[e.key]();
+      W3.keys += 1;
+      draw();
+    });
 
-    return { setScene, setTree, select, draw };
+    const W3 = { setScene, setTree, addObjects, select, draw, keys: 0, view: () => ({ ...view }) };
+    return W3;
   }
 
   return { create };

@@ -39,10 +39,20 @@ impl Walker<'_> {
         self.closest_hit(at, stage, &ray, h);
     }
 
-    /// The test of `ray` with each object, in the stage of its shape.
+    /// The test of `ray` with each object, in the stage of its shape; with
+    /// `listed_misses`, the objects missed past that many are counted in one step.
     fn test_each_object(&mut self, at: &At<'_>, ray: &Ray) {
+        let (mut folded, mut listed, mut written) = (0usize, 0usize, 0usize);
         for object in &self.scene.objects {
             let traced = self.kernels.intersect(&object.shape, ray, f64::INFINITY);
+            if traced.is_none() {
+                if self.listed_misses.is_some_and(|most| listed >= most) {
+                    folded += 1;
+                    continue;
+                }
+                listed += 1;
+            }
+            written += 1;
             let name = &object.name;
             match &object.shape {
                 Shape::Sphere(s) => self.sphere_test(at, name, ray, s, traced.map(|h| h.t)),
@@ -51,6 +61,30 @@ impl Walker<'_> {
                 Shape::Cone(c) => self.cone_test(at, name, ray, c, traced.map(|h| h.t)),
                 Shape::Triangle(t) => self.triangle_test(at, name, ray, t, traced.map(|h| h.t)),
             }
+        }
+        if folded > 0 {
+            let stage = self.closest_hit_stage(None);
+            let noun = if written > 0 {
+                "other objects"
+            } else {
+                "objects"
+            };
+            let objects = if folded == 1 {
+                noun.trim_end_matches('s')
+            } else {
+                noun
+            };
+            let step = self.push(
+                at,
+                stage,
+                None,
+                format!("{folded} {objects} missed"),
+                Vec::new(),
+            );
+            step.verdict = Some(
+                "their tests are folded: the ray meets none of them (each test is listed on demand)"
+                    .to_string(),
+            );
         }
     }
 

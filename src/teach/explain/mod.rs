@@ -64,17 +64,31 @@ use walk::Walker;
 /// Explains `tree`, a pixel of `tracer`'s scene (from [`crate::tracer::render::trace_pixels`]).
 #[must_use]
 pub fn explain(tracer: &Tracer<'_>, tree: &PixelTree) -> Explanation {
-    explain_walk(tracer, tree, false)
+    explain_walk(tracer, tree, false, None)
+}
+
+/// [`explain`] with the tests of the objects a ray misses folded: each ray's tests of
+/// the objects it meets are written out, with the first `listed_misses` of those it
+/// misses; the others are counted in one step ("7380 other objects missed"). A scene of
+/// thousands of objects then costs a few steps per ray, not thousands.
+#[must_use]
+pub fn explain_folded(tracer: &Tracer<'_>, tree: &PixelTree, listed_misses: usize) -> Explanation {
+    explain_walk(tracer, tree, false, Some(listed_misses))
 }
 
 /// [`explain`], with a step for each search the accelerator made ([`Stage::Search`]: the
 /// nodes it visited, the volumes it found missed, the objects it tested).
 #[must_use]
 pub fn explain_with_search(tracer: &Tracer<'_>, tree: &PixelTree) -> Explanation {
-    explain_walk(tracer, tree, true)
+    explain_walk(tracer, tree, true, None)
 }
 
-fn explain_walk(tracer: &Tracer<'_>, tree: &PixelTree, search: bool) -> Explanation {
+fn explain_walk(
+    tracer: &Tracer<'_>,
+    tree: &PixelTree,
+    search: bool,
+    listed_misses: Option<usize>,
+) -> Explanation {
     let mut walker = Walker {
         scene: tracer.scene,
         kernels: tracer.kernels,
@@ -82,6 +96,7 @@ fn explain_walk(tracer: &Tracer<'_>, tree: &PixelTree, search: bool) -> Explanat
         accel_choice: tracer.accel(),
         search,
         sampling: tracer.sampling,
+        listed_misses,
         steps: Vec::new(),
     };
     let many = tree.samples.len() > 1;

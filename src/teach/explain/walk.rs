@@ -51,6 +51,9 @@ pub(super) struct Walker<'a> {
     /// Whether to explain the accelerator's searches too.
     pub(super) search: bool,
     pub(super) sampling: Sampling,
+    /// How many tests of objects a ray missed to write out (`None`: all); the others are
+    /// counted in one step.
+    pub(super) listed_misses: Option<usize>,
     pub(super) steps: Vec<Step>,
 }
 
