@@ -791,6 +791,7 @@ fn the_page_lays_out_at_every_width_and_stands_up_to_other_pages_slow_clients_an
     drop(server);
 
     spd_scenes(&session);
+    html_file_offline(&session, &dir);
 }
 
 /// A page on another local origin tries to change the render and to read the page: the
@@ -941,4 +942,61 @@ fn spd_scenes(session: &Session<'_>) {
         session.goto("about:blank");
         session.console();
     }
+}
+
+/// `whitted trace --html` writes a page that works from the disk, with no network.
+fn html_file_offline(session: &Session<'_>, dir: &Path) {
+    let file = dir.join("tree.html");
+    let out = whitted(&[
+        "trace",
+        "scenes/glass-cube.json",
+        "--pixel",
+        "160,60",
+        "--html",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    session.goto(&format!("file://{}", file.display()));
+    session.wait_for(
+        "the file's page",
+        "return window.whitted && window.whitted.ready",
+        LONG,
+    );
+    let rows = session.execute(
+        "return document.querySelectorAll('#tree .row').length",
+        json!([]),
+    );
+    let cli = trace_json(&[]);
+    assert_eq!(rows.as_u64(), Some(count_nodes(&cli) as u64));
+    session.click(&session.find("#tree .row[data-id='4']"));
+    let steps = session.execute(
+        "return document.getElementById('steps').textContent",
+        json!([]),
+    );
+    let explained = whitted(&[
+        "explain",
+        "scenes/glass-cube.json",
+        "--pixel",
+        "160,60",
+        "--ray",
+        "4",
+    ]);
+    assert_eq!(
+        steps.as_str().unwrap(),
+        String::from_utf8_lossy(&explained.stdout)
+    );
+    let offline = session.execute(
+        "return [performance.getEntriesByType('resource').length, document.querySelectorAll('#breakdown .seg').length, document.querySelectorAll('#svg-holder svg').length, window.whitted.errors]",
+        json!([]),
+    );
+    assert_eq!(
+        offline,
+        json!([0, 3, 1, []]),
+        "nothing fetched; breakdown and SVG shown"
+    );
+    shot(session, "html-file", None);
 }
