@@ -239,6 +239,12 @@ pub struct OverBudget {
 }
 
 impl Recorder for OverBudget {
+    /// A plain render reports no work done, so the searches count nothing for it.
+    const COUNTS: bool = false;
+    /// No blocker is named either: a shadow ray's search may stop at the first opaque
+    /// object it meets ([`crate::search::Blocker::Any`]), which lets the same light through.
+    const NAMES_BLOCKER: bool = false;
+
     #[inline]
     fn not_traced(&mut self, _ray: &RayStart, reason: Outcome) {
         self.current |= reason == Outcome::Budget;
@@ -318,6 +324,15 @@ mod tests {
             lights.join(", ")
         );
         crate::scene::parse(&json, Path::new("s.json")).unwrap()
+    }
+
+    #[test]
+    #[allow(clippy::assertions_on_constants)]
+    fn the_plain_render_asks_its_searches_for_no_counts_and_no_blocker_name() {
+        // What `render` runs under: anything it asks for beyond the budget flag is work
+        // the plain render pays for and never reports.
+        assert!(!<OverBudget as Recorder>::COUNTS);
+        assert!(!<OverBudget as Recorder>::NAMES_BLOCKER);
     }
 
     #[test]
