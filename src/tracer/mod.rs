@@ -215,7 +215,52 @@ impl<'s> Tracer<'s> {
             kernels,
             accel,
             rays: 0,
+            last_blockers: &mut [],
         };
+        self.trace_pixel_in(&mut pass, x, y, recorder)
+    }
+
+    /// The colours of the pixels from the start of row `y0` on, `width` to a row, as many
+    /// as `colors` holds: what [`Tracer::trace_pixel`] gives each of them. For a recorder
+    /// that neither counts work nor names blockers (a plain render), the rows keep, for each
+    /// light, the last opaque object that blocked a shadow ray to it, and test it first:
+    /// neighbouring pixels' shadow rays mostly meet the same one.
+    pub fn trace_rows<R: Recorder>(
+        &self,
+        y0: u32,
+        width: u32,
+        colors: &mut [Color],
+        recorder: &mut R,
+    ) {
+        let accel = self.accelerator();
+        crate::with_kernels!(self.kernels, |k| {
+            let mut last_blockers = vec![pass::NO_BLOCKER; self.scene.lights.len()];
+            let mut pass = Pass {
+                scene: self.scene,
+                kernels: k,
+                accel,
+                rays: 0,
+                last_blockers: &mut last_blockers,
+            };
+            for (i, color) in colors.iter_mut().enumerate() {
+                let (x, y) = (
+                    (i % width as usize) as u32,
+                    y0 + (i / width as usize) as u32,
+                );
+                *color = self.trace_pixel_in(&mut pass, x, y, recorder);
+            }
+        });
+    }
+
+    /// One pixel traced with `pass`, which starts it with no rays spent.
+    fn trace_pixel_in<K: Stages, A: Accel, R: Recorder>(
+        &self,
+        pass: &mut Pass<'_, K, A>,
+        x: u32,
+        y: u32,
+        recorder: &mut R,
+    ) -> Color {
+        pass.rays = 0;
         let color = self
             .sampling
             .pixel_color(x, y, |sx, sy| pass.trace_viewing(sx, sy, recorder));

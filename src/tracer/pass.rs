@@ -9,6 +9,7 @@ use crate::record::recorder::{HitRecord, Outcome, RayStart, Recorder};
 use crate::scene::effects::Effect;
 use crate::scene::light::to_light;
 use crate::scene::Scene;
+use crate::search::closest::Shadow;
 use crate::search::{Accel, Blocker, NoTally, Traversal};
 use crate::stages::refraction::{MediumStack, Snell};
 use crate::stages::shading::LightAtPoint;
@@ -28,7 +29,14 @@ pub(super) struct Pass<'p, K, A> {
     pub(super) accel: &'p A,
     /// Rays traced so far for this pixel, all kinds.
     pub(super) rays: u64,
+    /// For each light, the last opaque object that blocked a shadow ray to it
+    /// ([`NO_BLOCKER`] for none yet), kept from pixel to pixel by [`super::Tracer::trace_rows`];
+    /// empty when nothing is kept.
+    pub(super) last_blockers: &'p mut [u32],
 }
+
+/// No blocker kept for a light.
+pub(super) const NO_BLOCKER: u32 = u32::MAX;
 
 /// What shading and the secondary rays need to know of a hit.
 struct Hit {
@@ -86,9 +94,19 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
         closest
     }
 
-    /// What the shadow ray lets through, as [`Pass::closest_hit`] reports its work.
+    /// What the shadow ray to light `light` lets through, as [`Pass::closest_hit`] reports
+    /// its work.
     #[inline(always)]
-    fn transmittance<R: Recorder>(&self, ray: &Ray, t_max: f64, recorder: &mut R) -> Transmission {
+    fn transmittance<R: Recorder>(
+        &mut self,
+        ray: &Ray,
+        t_max: f64,
+        light: usize,
+        recorder: &mut R,
+    ) -> Transmission {
+        if !R::COUNTS && !R::NAMES_BLOCKER {
+            return self.any_blocker(ray, t_max, light);
+        }
         let blocker = if R::NAMES_BLOCKER {
             Blocker::Lowest
         } else {
@@ -107,6 +125,35 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
         hook!(recorder.intersection_tests(search.tests));
         if search.nodes > 0 {
             hook!(recorder.nodes_visited(search.nodes));
+        }
+        passed
+    }
+
+    /// What the shadow ray to light `light` lets through, for a recorder that neither
+    /// counts the work nor looks at the blocker: the last opaque object that blocked a
+    /// shadow ray to this light is tested first, and when it is in the way again the light
+    /// is blocked without a search. The answer is the search's: any opaque object in the
+    /// way lets nothing through, whichever one the search would have named.
+    #[inline(always)]
+    fn any_blocker(&mut self, ray: &Ray, t_max: f64, light: usize) -> Transmission {
+        let (scene, kernels) = (self.scene, self.kernels);
+        let last = self.last_blockers.get(light).copied().unwrap_or(NO_BLOCKER);
+        if last != NO_BLOCKER {
+            let mut again = Shadow::new(Blocker::Any);
+            again.test(scene, kernels, ray, t_max, last);
+            if again.below() == 0 {
+                return Transmission {
+                    transmittance: 0.0,
+                    blocker: Some(last as usize),
+                    tests: 1,
+                };
+            }
+        }
+        let passed =
+            self.accel
+                .transmittance(scene, kernels, ray, t_max, Blocker::Any, &mut NoTally);
+        if let (Some(blocker), Some(kept)) = (passed.blocker, self.last_blockers.get_mut(light)) {
+            *kept = blocker as u32;
         }
         passed
     }
@@ -346,7 +393,7 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
         };
         self.rays += 1;
         hook!(recorder.enter(&not_traced(ray.origin, ray.direction)));
-        let passed = self.transmittance(&ray, t_max, recorder);
+        let passed = self.transmittance(&ray, t_max, index, recorder);
         hook!(recorder.shadow(passed.transmittance, passed.blocker));
         let outcome = if passed.transmittance == 1.0 {
             Outcome::Lit

@@ -90,13 +90,7 @@ pub fn render<R: MergeRecorder>(tracer: &Tracer<'_>, options: RenderOptions) -> 
             .map(|(block, colors)| {
                 let mut recorder = R::default();
                 let y0 = block as u32 * rows_per_block;
-                for (i, color) in colors.iter_mut().enumerate() {
-                    let (x, y) = (
-                        (i % width as usize) as u32,
-                        y0 + (i / width as usize) as u32,
-                    );
-                    *color = tracer.trace_pixel(x, y, &mut recorder);
-                }
+                tracer.trace_rows(y0, width, colors, &mut recorder);
                 bar.inc_by((colors.len() / width.max(1) as usize) as u64);
                 recorder
             })
@@ -202,4 +196,62 @@ pub fn trace_pixels(tracer: &Tracer<'_>, pixels: &[(u32, u32)]) -> Vec<PixelTree
         tracer.trace_pixel(x, y, &mut recorder);
     }
     recorder.trees
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::raytree::TreeRecorder;
+    use crate::tracer::budget::OverBudget;
+
+    /// A ball above a light, between a floor and a ceiling, seen with the image turned so
+    /// that each row runs from the ceiling down to the floor: the ball shades the ceiling
+    /// above it first, then lies on the floor's shadow rays beyond the light, where it
+    /// must not block them.
+    const BALL_ABOVE_THE_LIGHT: &str = r#"{
+        "camera": {"eye": [0, 3, -10], "look_at": [0, 3, 0], "up": [-1, 0, 0],
+                   "fov_deg": 70, "width": 48, "height": 36},
+        "lights": [{"position": [0, 2, 0]}],
+        "materials": {"m": {"kd": 0.8}},
+        "objects": [
+            {"polygon": {"vertices": [[-9, 0, 9], [9, 0, 9], [9, 0, -9], [-9, 0, -9]]}, "material": "m"},
+            {"polygon": {"vertices": [[-9, 6, -9], [9, 6, -9], [9, 6, 9], [-9, 6, 9]]}, "material": "m"},
+            {"sphere": {"center": [0, 4, 0], "radius": 0.7}, "material": "m"}
+        ]}"#;
+
+    /// A plain render keeps each light's last blocker from pixel to pixel and tests it
+    /// first; a recorded pixel searches afresh. Their colours must be the same bits.
+    #[test]
+    fn a_plain_render_gives_every_pixel_the_colour_its_recorded_tree_gives() {
+        let path = |name: &str| format!("{}/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let mut scenes = vec![(
+            "ball above the light",
+            crate::scene::parse(BALL_ABOVE_THE_LIGHT, std::path::Path::new("ball.json")).unwrap(),
+        )];
+        for name in ["shadows", "cornell", "glass-cube", "shapes", "whitted-1980"] {
+            let mut scene = crate::scene::load(std::path::Path::new(&path(name))).unwrap();
+            scene.camera.width = 48;
+            scene.camera.height = 36;
+            scenes.push((name, scene));
+        }
+        for (name, scene) in &scenes {
+            let tracer = Tracer::new(scene);
+            let options = RenderOptions {
+                threads: Some(1),
+                progress: false,
+            };
+            let (image, _) = render::<OverBudget>(&tracer, options).unwrap();
+            for y in 0..36 {
+                for x in 0..48 {
+                    let mut tree = TreeRecorder::new(scene);
+                    let color = tracer.trace_pixel(x, y, &mut tree);
+                    assert_eq!(
+                        image.get(x, y).to_array().map(f64::to_bits),
+                        color.to_array().map(f64::to_bits),
+                        "{name}: pixel ({x}, {y})"
+                    );
+                }
+            }
+        }
+    }
 }
