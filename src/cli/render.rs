@@ -8,6 +8,7 @@ use clap::Args;
 use super::{parse_pixel, parse_region, SceneArgs};
 use crate::ground::error::{Error, Result};
 use crate::output;
+use crate::output::png::PngCompression;
 use crate::scene::Scene;
 use crate::teach::render::{render_outputs, RenderRequest, Said, Started};
 
@@ -32,6 +33,10 @@ pub struct RenderArgs {
     /// Store the PNG through the sRGB curve instead of linear values.
     #[arg(long)]
     pub srgb: bool,
+    /// How hard the PNG encoder works: fast (several times faster, larger files), balanced
+    /// or high (smallest files). The pixels are the same.
+    #[arg(long, value_enum, default_value_t = PngCompression::Balanced)]
+    pub png: PngCompression,
     /// Also record the ray tree of this pixel (repeatable): X,Y from the top-left.
     #[arg(long = "trace", value_parser = parse_pixel, allow_hyphen_values = true)]
     pub trace: Vec<(u32, u32)>,
@@ -130,6 +135,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let request = RenderRequest {
         output: &output,
         srgb: args.srgb,
+        png: args.png,
         threads: args.threads,
         aov: args.aov,
         stats: args.stats,

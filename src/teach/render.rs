@@ -31,6 +31,8 @@ pub struct RenderRequest<'a> {
     pub output: &'a Path,
     /// Store the PNG through the sRGB curve instead of linear values.
     pub srgb: bool,
+    /// How hard the PNG encoder works on the picture's file.
+    pub png: output::png::PngCompression,
     /// Worker threads (`None`: all cores).
     pub threads: Option<usize>,
     /// A view of how the pixels were traced, written instead of the picture.
@@ -197,7 +199,7 @@ fn write_pictures(
     request: &RenderRequest<'_>,
     say: &mut dyn FnMut(Said<'_>),
 ) -> Result<()> {
-    output::png::write_png(image, request.output, request.srgb)?;
+    output::png::write_png_with(image, request.output, request.srgb, request.png)?;
     let size = format!("{}×{} PNG", image.width, image.height);
     say(Said::Wrote(request.output, size.clone()));
     if let Some(path) = request.mark {
