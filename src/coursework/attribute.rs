@@ -58,7 +58,10 @@ fn judge<K: Stages>(call: Call, student: &K, tolerance: &Tolerance) -> Option<Bl
     match compare(&call, &yours, &reference, false, tolerance) {
         Verdict::Right => None,
         Verdict::Note(text) => Some(Blame::Note(text)),
-        Verdict::Wrong(wrong) => Some(Blame::Mistake(Box::new(call), wrong)),
+        Verdict::Wrong(mut wrong) => {
+            wrong.hint = super::catch::hint_asking(&call, &yours, &reference, student);
+            Some(Blame::Mistake(Box::new(call), wrong))
+        }
     }
 }
 
@@ -393,6 +396,8 @@ fn shadow_difference<K: Stages>(
         Quantity::Outcome | Quantity::Transmittance | Quantity::Blocker | Quantity::Color => {
             shadow_search(scene, parent, place.theirs, light, student, tolerance)
         }
+        // What a light adds to the pixel is its term of the local intensity, weighed.
+        Quantity::Contribution => local(scene, parent, student, tolerance),
         _ => Blame::Unexplained,
     }
 }

@@ -187,28 +187,128 @@ pub fn named_hint(
     yours: &Answer,
     reference: &Answer,
 ) -> Option<(&'static str, String)> {
+    named_hint_asking(call, yours, reference, &|_| None)
+}
+
+/// [`hint`], able to ask the student's method about other inputs: when two mistakes
+/// predict the student's answer for `call` (a highlight missing, or mirrored the wrong
+/// way where the wrong mirror gives none), each is held against the student's answers
+/// (`ask`) for the inputs of [`probes`], where they differ, and the one that predicts the
+/// most of them wins.
+#[must_use]
+pub fn hint_asking(
+    call: &Call,
+    yours: &Answer,
+    reference: &Answer,
+    ask: &dyn Fn(&Call) -> Option<Answer>,
+) -> Option<String> {
+    named_hint_asking(call, yours, reference, ask).map(|(_, text)| text)
+}
+
+/// [`hint_asking`], with the name of the rule that gives it.
+#[must_use]
+pub fn named_hint_asking(
+    call: &Call,
+    yours: &Answer,
+    reference: &Answer,
+    ask: &dyn Fn(&Call) -> Option<Answer>,
+) -> Option<(&'static str, String)> {
     if let Some(text) = not_a_number(call, yours) {
         return Some(("not a number", text));
     }
     let method = call.method();
     let rules = RULES.iter().filter(|r| r.method == method);
-    let nearest = rules
+    let near: Vec<(f64, &Rule, String)> = rules
         .clone()
-        .filter_map(|rule| match rule.test {
-            Test::Predicts(f) => {
-                f(call).map(|(predicted, text)| (apart(&predicted, yours), rule.name, text))
-            }
-            Test::Tells(_) => None,
+        .filter_map(|rule| {
+            rule.prediction(call)
+                .map(|(predicted, text)| (apart(&predicted, yours), rule, text))
         })
         .filter(|(d, ..)| *d <= closeness(yours))
-        .min_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some((_, name, text)) = nearest {
+        .collect();
+    let asked: Vec<(Call, Answer, Answer)> = if near.len() > 1 {
+        probes(call)
+            .into_iter()
+            .filter_map(|probe| {
+                let theirs = ask(&probe)?;
+                let reference = probe.run(&crate::stages::kernels::Robust);
+                Some((probe, theirs, reference))
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    // The most probes predicted, then the nearest, then the first in the table.
+    let score = |rule: &Rule| {
+        asked
+            .iter()
+            .filter(|(probe, theirs, reference)| {
+                let predicted = rule.prediction(probe).map_or(*reference, |(a, _)| a);
+                apart(&predicted, theirs) <= closeness(theirs)
+            })
+            .count()
+    };
+    let best = near
+        .into_iter()
+        .map(|(d, rule, text)| (score(rule), d, rule.name, text))
+        .fold(
+            None,
+            |best: Option<(usize, f64, &'static str, String)>, next| match best {
+                Some(b) if b.0 > next.0 || (b.0 == next.0 && b.1 <= next.1) => Some(b),
+                _ => Some(next),
+            },
+        );
+    if let Some((_, _, name, text)) = best {
         return Some((name, text));
     }
     rules.into_iter().find_map(|rule| match rule.test {
         Test::Tells(f) => f(call, yours, reference).map(|text| (rule.name, text)),
         Test::Predicts(_) => None,
     })
+}
+
+/// Other inputs of `call`'s method on which its common mistakes give answers apart from
+/// each other (and from the reference's), to tell apart two mistakes that predict the same
+/// answer for `call`.
+///
+/// ```text
+/// light_intensity   V = Rl, and V = −Rl with α = 1      Rl = 2 (n · L) n − L
+/// weights           weight 0.5, Ks 0.3, Kt 0.6
+/// combine           Il, Is, It of different sizes, Ks 0.3, Kt 0.6
+/// ```
+#[must_use]
+pub fn probes(call: &Call) -> Vec<Call> {
+    match call {
+        Call::LightIntensity(at) => {
+            let rl = reflect(-at.l, at.n).normalize_or_zero();
+            let specular = if at.specular > 0.0 { at.specular } else { 0.5 };
+            let peak = crate::stages::shading::LightAtPoint {
+                v: rl,
+                specular,
+                ..*at
+            };
+            let opposite = crate::stages::shading::LightAtPoint {
+                v: -rl,
+                specular,
+                shininess: 1.0,
+                ..*at
+            };
+            vec![Call::LightIntensity(peak), Call::LightIntensity(opposite)]
+        }
+        Call::Weights { .. } => vec![Call::Weights {
+            weight: 0.5,
+            ks: 0.3,
+            kt: 0.6,
+        }],
+        Call::Combine { .. } => vec![Call::Combine {
+            il: Color::new(0.1, 0.2, 0.3),
+            ks: 0.3,
+            is: Color::new(0.5, 0.4, 0.2),
+            kt: 0.6,
+            it: Color::new(0.7, 0.1, 0.9),
+        }],
+        _ => Vec::new(),
+    }
 }
 
 /// How far apart two answers are: the largest difference of their components (infinite
@@ -934,6 +1034,46 @@ fn combine_local_only(call: &Call) -> Option<(Answer, String)> {
 mod tests {
     use super::*;
     use crate::stages::kernels::Robust;
+
+    /// The rule of `name` that predicts answers to light_intensity.
+    fn light_rule(name: &str) -> &'static Rule {
+        RULES
+            .iter()
+            .find(|r| r.method == Method::LightIntensity && r.name == name)
+            .unwrap()
+    }
+
+    #[test]
+    fn two_mistakes_with_one_answer_are_told_apart_by_asking_the_student() {
+        // The viewer at the mirror direction: the highlight missing and the highlight
+        // mirrored the wrong way (none there) give the same answer, the diffuse term.
+        let l = Vec3::new(0.6, 0.8, 0.0);
+        let at = crate::stages::shading::LightAtPoint {
+            n: Vec3::Y,
+            l,
+            v: Vec3::new(-0.6, 0.8, 0.0),
+            kd: 0.5,
+            color: Color::ONE,
+            specular: 0.5,
+            shininess: 10.0,
+            reaching: Color::ONE,
+        };
+        let call = Call::LightIntensity(at);
+        let reference = call.run(&Robust);
+        let missing = light_rule("highlight missing");
+        let mirrored = light_rule("Rl mirrored wrong");
+        let yours = missing.prediction(&call).unwrap().0;
+        assert_eq!(
+            apart(&yours, &mirrored.prediction(&call).unwrap().0),
+            0.0,
+            "both mistakes give this answer"
+        );
+        for rule in [missing, mirrored] {
+            let ask = |probe: &Call| rule.prediction(probe).map(|(a, _)| a);
+            let (name, _) = named_hint_asking(&call, &yours, &reference, &ask).unwrap();
+            assert_eq!(name, rule.name);
+        }
+    }
 
     #[test]
     fn a_number_that_is_not_one_gets_that_hint_alone() {

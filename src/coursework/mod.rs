@@ -81,6 +81,7 @@ pub mod assignment;
 pub mod attribute;
 pub mod call;
 pub mod cases;
+pub mod catch;
 pub mod class;
 pub mod commands;
 pub mod compare;

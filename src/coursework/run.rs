@@ -1,9 +1,6 @@
 //! Running one case in this process: the unit case's calls or the scene case's renders,
 //! with a panic in the student's code caught and reported as the case's result.
 
-use std::cell::RefCell;
-use std::panic::{self, AssertUnwindSafe};
-use std::sync::Once;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -13,6 +10,7 @@ use crate::stages::kernels::Robust;
 use crate::stages::Stages;
 
 use super::cases::{Case, CaseKind, Visibility};
+use super::catch::{catching, hint_asking};
 use super::compare::{compare, Verdict};
 use super::finding::{Finding, Status};
 use super::guard::Guarded;
@@ -74,47 +72,6 @@ impl CaseResult {
     }
 }
 
-thread_local! {
-    /// While set, a panic on this thread is recorded here instead of printed.
-    static CAUGHT: RefCell<Option<Option<String>>> = const { RefCell::new(None) };
-}
-
-/// Installs (once) a panic hook that records the message and place of a panic on a thread
-/// that is catching them, and leaves every other panic to the hook that was there.
-fn install_hook() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        let previous = panic::take_hook();
-        panic::set_hook(Box::new(move |info| {
-            let catching = CAUGHT.with(|c| c.borrow().is_some());
-            if catching {
-                let message = info
-                    .payload()
-                    .downcast_ref::<&str>()
-                    .map(|s| (*s).to_string())
-                    .or_else(|| info.payload().downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "(no message)".into());
-                let place = info.location().map_or_else(String::new, |l| {
-                    format!(" at {}:{}:{}", l.file(), l.line(), l.column())
-                });
-                CAUGHT
-                    .with(|c| *c.borrow_mut() = Some(Some(format!("panicked{place}: {message}"))));
-            } else {
-                previous(info);
-            }
-        }));
-    });
-}
-
-/// Runs `f`, turning a panic into `Err(what the panic said and where)`.
-pub fn catching<T>(f: impl FnOnce() -> T) -> Result<T, String> {
-    install_hook();
-    CAUGHT.with(|c| *c.borrow_mut() = Some(None));
-    let result = panic::catch_unwind(AssertUnwindSafe(f));
-    let message = CAUGHT.with(|c| c.borrow_mut().take()).flatten();
-    result.map_err(|_| message.unwrap_or_else(|| "panicked".into()))
-}
-
 /// Runs `case` on `student` in this process. A panic in the student's code ends the case
 /// (and only the case) as [`Status::Panicked`]; there is no time limit here (the grader's
 /// child processes have one).
@@ -144,7 +101,8 @@ pub fn run_case<K: Stages>(student: &K, case: &Case) -> CaseResult {
                 ) {
                     Verdict::Right => {}
                     Verdict::Note(text) => result.notes.push(text),
-                    Verdict::Wrong(wrong) => {
+                    Verdict::Wrong(mut wrong) => {
+                        wrong.hint = hint_asking(&input.call, &yours, &expected, student);
                         result.status = Status::Failed;
                         result.summary = format!("input {place}: the {} is wrong", wrong.quantity);
                         result.finding = Some(Finding {

@@ -111,6 +111,20 @@ fn unexplained(difference: &Difference) -> Finding {
     }
 }
 
+/// The ray whose local intensity a light's term belongs to, when the first difference is
+/// what a shadow ray's light adds and the call is that term: the shadow ray's parent, with
+/// the light, `#1 viewing (light 0)`.
+fn light_term_ray(first: &Difference, reference: &PixelTree, call: &Call) -> Option<String> {
+    if !matches!(call, Call::LightIntensity(_)) {
+        return None;
+    }
+    let shadow = crate::teach::diff::find(reference, first.a_id?)?;
+    let light = shadow.node.light?;
+    let parent = shadow.parent?;
+    let named = crate::teach::diff::find(reference, parent.id)?;
+    Some(format!("#{} {} (light {light})", parent.id, named.path))
+}
+
 /// A failed scene case's outcome.
 fn failed(finding: Finding, summary: String) -> SceneOutcome {
     SceneOutcome {
@@ -127,6 +141,40 @@ fn colors_differ(a: Color, b: Color, color_k: f64) -> bool {
     let scale = 1f64.max(a.abs().max_element()).max(b.abs().max_element());
     (a - b).abs().max_element() > color_k * UNIT_ROUNDOFF * scale
         || !crate::ground::math::is_finite3(b)
+}
+
+/// How far apart two colours of a pixel are, as a picture shows them: the largest
+/// difference of their components, each clamped to the picture's range.
+///
+/// ```text
+/// error = max over r, g, b of |clamp(a, 0, 1) − clamp(b, 0, 1)|     (∞ when b is not a number)
+/// ```
+fn pixel_error(a: Color, b: Color) -> f64 {
+    if !crate::ground::math::is_finite3(b) {
+        return f64::INFINITY;
+    }
+    let clamp = |c: Color| c.clamp(Color::ZERO, Color::ONE);
+    (clamp(a) - clamp(b)).abs().max_element()
+}
+
+/// A pixel's error as a report says it: in 255ths of the picture's range when it shows,
+/// as a number when it is smaller than that.
+fn error_text(error: f64) -> String {
+    if !error.is_finite() {
+        "not a number".to_string()
+    } else if error * 255.0 >= 0.5 {
+        format!("{:.0}/255", error * 255.0)
+    } else {
+        format!("{error:.1e} (less than 1/255)")
+    }
+}
+
+/// The order in which differing pixels are looked at: the largest error first, then in
+/// scan order.
+fn by_error(differing: &[usize], errors: &[f64]) -> Vec<usize> {
+    let mut order = differing.to_vec();
+    order.sort_by(|&i, &j| errors[j].total_cmp(&errors[i]).then(i.cmp(&j)));
+    order
 }
 
 /// The summary of a scene case that passed: no mistake was found in the pixels examined,
@@ -218,16 +266,29 @@ impl<K: Stages> Renders<'_, K> {
             .collect()
     }
 
-    /// The first wrong quantity among the first [`MAX_PIXELS_EXAMINED`] of the `differing`
-    /// pixels, and its pixel; `None` when each of them differs only by rounding that the
-    /// scene made larger.
-    fn first_mistake(&self, differing: &[usize]) -> Option<(Finding, (u32, u32))> {
-        differing.iter().take(MAX_PIXELS_EXAMINED).find_map(|&i| {
-            let pixel = self.pixel_at(i);
-            let mut finding = self.mistake_at(pixel)?;
-            finding.pixel = Some([pixel.0, pixel.1]);
-            Some((finding, pixel))
-        })
+    /// Each pixel's error ([`pixel_error`]), in scan order.
+    fn errors(&self) -> Vec<f64> {
+        self.reference
+            .iter()
+            .zip(&self.yours)
+            .map(|(a, b)| pixel_error(a.0, b.0))
+            .collect()
+    }
+
+    /// The first wrong quantity of the pixel that differs most with a mistake behind it,
+    /// among the [`MAX_PIXELS_EXAMINED`] `differing` pixels that differ most, and its pixel
+    /// (by index); `None` when each of them differs only by rounding that the scene made
+    /// larger.
+    fn first_mistake(&self, differing: &[usize], errors: &[f64]) -> Option<(Finding, usize)> {
+        by_error(differing, errors)
+            .into_iter()
+            .take(MAX_PIXELS_EXAMINED)
+            .find_map(|i| {
+                let pixel = self.pixel_at(i);
+                let mut finding = self.mistake_at(pixel)?;
+                finding.pixel = Some([pixel.0, pixel.1]);
+                Some((finding, i))
+            })
     }
 
     /// The finding at `pixel`, whose colours differ: the first difference of its two ray
@@ -240,7 +301,7 @@ impl<K: Stages> Renders<'_, K> {
         match self.blame(first, &a, &b) {
             Blame::Mistake(call, wrong) => {
                 let mut finding = Finding::of_call(&call, &wrong);
-                finding.ray = Some(first.ray());
+                finding.ray = Some(light_term_ray(first, &a, &call).unwrap_or_else(|| first.ray()));
                 Some(finding)
             }
             Blame::Amplified | Blame::Note(_) => None,
@@ -312,11 +373,18 @@ pub fn run_scene<K: Stages>(
         return Ok(failed(finding, summary));
     }
     let differing = renders.differing();
-    if let Some((finding, (x, y))) = renders.first_mistake(&differing) {
+    let errors = renders.errors();
+    if let Some((finding, i)) = renders.first_mistake(&differing, &errors) {
+        let (x, y) = renders.pixel_at(i);
+        let visible = differing
+            .iter()
+            .filter(|&&j| errors[j] * 255.0 >= 0.5)
+            .count();
         let summary = format!(
-            "{size}: {} of {} pixels differ; the first wrong quantity is {} at pixel ({x}, {y})",
+            "{size}: {} of {} pixels differ ({visible} by 1/255 or more); pixel ({x}, {y}) differs by {}, and its first wrong quantity is {}",
             differing.len(),
             renders.reference.len(),
+            error_text(errors[i]),
             finding.quantity,
         );
         return Ok(failed(finding, summary));

@@ -17,7 +17,9 @@ use std::time::{Duration, Instant};
 
 use whitted::coursework::commands::cases_for;
 use whitted::coursework::grade::grade;
-use whitted::coursework::{child_main, Assignment, CaseResult, CheckOptions, Runner, Status};
+use whitted::coursework::{
+    child_main, Assignment, CaseResult, CheckOptions, Report, Runner, Status,
+};
 
 /// Runs `$body` with `$k` bound to the stages of the student named `$name`.
 macro_rules! dispatch {
@@ -141,6 +143,14 @@ macro_rules! dispatch {
             }
             "light's colour missing" => {
                 let $k = &wrong::NoReaching;
+                $body
+            }
+            "mirrored the wrong way" => {
+                let $k = &wrong::MirroredWrongSign;
+                $body
+            }
+            "rv unclamped" => {
+                let $k = &wrong::RvUnclamped;
                 $body
             }
             "no offset" => {
@@ -312,6 +322,27 @@ fn students() -> Vec<Student> {
             )]),
         ),
         s(
+            "mirrored the wrong way",
+            Shading,
+            Wrong(&[
+                ("the highlight", "local", "1 of 4", "Rl = 2 (n · L) n − L"),
+                (
+                    "two lights",
+                    "local",
+                    "#1 viewing (light 0)",
+                    "Rl = 2 (n · L) n − L",
+                ),
+            ]),
+        ),
+        s(
+            "rv unclamped",
+            Shading,
+            Wrong(&[
+                ("the highlight", "local", "4 of 4", "Rl · V < 0"),
+                ("two lights", "local", "#1 viewing (light 0)", "Rl · V < 0"),
+            ]),
+        ),
+        s(
             "no offset",
             Sphere,
             Wrong(&[
@@ -354,7 +385,7 @@ fn students() -> Vec<Student> {
                 (
                     "shadows through glass",
                     "transmittance",
-                    "viewing > refraction > shadow (light 0)",
+                    "#2 viewing > shadow (light 0)",
                     "(1 − Kt)",
                 ),
             ]),
@@ -390,7 +421,7 @@ fn students() -> Vec<Student> {
                 (
                     "mirrors and glass",
                     "weight",
-                    "viewing > reflection > refraction",
+                    "#6 viewing > refraction",
                     "both branches weighted by Ks",
                 ),
             ]),
@@ -585,6 +616,8 @@ fn main() -> ExitCode {
         };
     }
     let filters: Vec<&String> = args.iter().filter(|a| !a.starts_with('-')).collect();
+    // `--report`: print each student's report as `check` prints it.
+    let show = args.iter().any(|a| a == "--report");
     let program = std::env::current_exe().expect("this program's path");
     let started = Instant::now();
     let mut failures = Vec::new();
@@ -614,6 +647,16 @@ fn main() -> ExitCode {
         );
         let score: f64 = results.iter().map(|r| r.score).sum();
         let max: f64 = results.iter().map(|r| r.points).sum();
+        let report = Report {
+            assignment: student.assignment,
+            files: Vec::new(),
+            skipped: Vec::new(),
+            results: results.clone(),
+            seconds: 0.0,
+        };
+        if show {
+            println!("{}", report.to_text());
+        }
         let problems = judge(&student.expect, &results);
         println!(
             "{} {}: {score}/{max} ({:.1} s)",
