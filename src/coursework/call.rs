@@ -286,18 +286,18 @@ impl Call {
         }
     }
 
-    /// The call as one line: `refract(d = (…), n = (…), ηi = 1, ηt = 1.5)`, four decimals.
+    /// The call as one line: `refract(d = (0.6, -0.8, 0), n = (0, 1, 0), ηi = 1, ηt = 1.5)`,
+    /// each number with the digits that tell it from its neighbours ([`digits`]).
     #[must_use]
     pub fn short(&self) -> String {
         let mut text = format!("{}(", self.method());
         let short = |value: &str| {
-            // Numbers to four decimals for a one-line summary.
             value
                 .split(", ")
                 .map(|part| {
                     let trimmed = part.trim_matches(|c| c == '(' || c == ')');
                     match trimmed.parse::<f64>() {
-                        Ok(x) => part.replace(trimmed, &crate::teach::explain::num(x)),
+                        Ok(x) => part.replace(trimmed, &digits(x)),
                         Err(_) => part.to_string(),
                     }
                 })
@@ -640,11 +640,12 @@ impl Answer {
     /// The answer as a report prints it.
     #[must_use]
     pub fn text(&self) -> String {
+        let x = exact;
         match *self {
             Self::Hit(None) => "no hit".to_string(),
-            Self::Hit(Some(t)) => format!("t = {t}"),
-            Self::Vector(v) | Self::Color(v) | Self::Direction(Some(v)) => {
-                format!("({}, {}, {})", v.x, v.y, v.z)
+            Self::Hit(Some(t)) => format!("t = {}", x(t)),
+            Self::Vector(v) | Self::Color(v) | Self::Direction(Some(v)) | Self::Point(v) => {
+                format!("({}, {}, {})", x(v.x), x(v.y), x(v.z))
             }
             Self::Direction(None) => "none (total internal reflection)".to_string(),
             Self::Flag(true) => "yes".to_string(),
@@ -655,10 +656,49 @@ impl Answer {
                 vec3(ray.origin),
                 vec3(ray.direction)
             ),
-            Self::Point(p) => format!("({}, {}, {})", p.x, p.y, p.z),
-            Self::Number(x) => format!("{x}"),
-            Self::Weights(ws, wt) => format!("weight · Ws = {ws}, weight · Wt = {wt}"),
+            Self::Number(n) => x(n),
+            Self::Weights(ws, wt) => format!("weight · Ws = {}, weight · Wt = {}", x(ws), x(wt)),
         }
+    }
+}
+
+/// A number with every digit it has, as the shortest text that reads back as it: tiny and
+/// huge ones with an exponent (`4.440892098500626e-16`, not sixteen zeros first).
+#[must_use]
+pub fn exact(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A number as a report's one-line call prints it: as it is when that is short (`1.5`,
+/// `-1e-8`, `0.0001`), else with ten significant digits, so that a grazing `1 − 10⁻⁹` is
+/// not `1` and a far sphere's direction not `(0, 0, 1)`.
+#[must_use]
+pub fn digits(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 8 || !x.is_finite() {
+        return plain;
+    }
+    let magnitude = x.abs();
+    if (1e-4..1e6).contains(&magnitude) {
+        // Ten significant digits: those before the point count, the zeros just after it
+        // (in a number below 1) do not.
+        let decimals = if magnitude >= 1.0 {
+            9usize.saturating_sub(magnitude.log10().floor() as usize)
+        } else {
+            10 + (-magnitude.log10()).floor() as usize
+        };
+        let text = format!("{x:.decimals$}");
+        let text = text.trim_end_matches('0').trim_end_matches('.');
+        text.to_string()
+    } else {
+        let text = format!("{x:.9e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        format!("{mantissa}e{exponent}")
     }
 }
 
@@ -668,6 +708,22 @@ mod tests {
     use crate::stages::kernels::Robust;
 
     #[test]
+    fn a_number_keeps_the_digits_that_tell_it_apart() {
+        assert_eq!(digits(1.5), "1.5");
+        assert_eq!(digits(-1e-8), "-1e-8");
+        assert_eq!(digits(0.0), "0");
+        assert_eq!(digits(f64::INFINITY), "inf");
+        assert_eq!(digits(0.9999999983), "0.9999999983");
+        assert_eq!(digits(0.7071067811865475), "0.7071067812");
+        assert_eq!(digits(-0.00004999999991499999), "-4.999999991e-5");
+        assert_eq!(digits(10000.187621011402), "10000.18762");
+        assert_eq!(digits(0.001234567890123), "0.00123456789");
+        assert_eq!(digits(1.0 - 1e-12), "1");
+        assert_eq!(exact(4.440892098500626e-16), "4.440892098500626e-16");
+        assert_eq!(exact(0.25), "0.25");
+    }
+
+    #[test]
     fn a_call_reads_back_what_it_needs_and_runs() {
         let object = json!({"e": [0, 0, -5], "d": [0, 0, 1], "c": [0, 0, 0], "r": 1});
         let call = Call::from_json(Method::IntersectSphere, object.as_object().unwrap()).unwrap();
@@ -675,7 +731,7 @@ mod tests {
         assert_eq!(call.run(&Robust), Answer::Hit(Some(4.0)));
         assert!(call
             .short()
-            .starts_with("intersect_sphere(e = (0.0000, 0.0000, -5.0000)"));
+            .starts_with("intersect_sphere(e = (0, 0, -5), d = (0, 0, 1)"));
         let missing = json!({"e": [0, 0, -5], "d": [0, 0, 1], "c": [0, 0, 0]});
         assert_eq!(
             Call::from_json(Method::IntersectSphere, missing.as_object().unwrap()),

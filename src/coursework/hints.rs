@@ -12,7 +12,7 @@ use crate::stages::refraction::{refract, refraction_radicand};
 use crate::stages::shading::phong_highlight;
 
 use super::assignment::Method;
-use super::call::{Answer, Call};
+use super::call::{digits, Answer, Call};
 use super::measure::distance;
 
 /// What a rule looks at.
@@ -362,7 +362,7 @@ fn not_a_number(call: &Call, answer: &Answer) -> Option<String> {
         _ => false,
     };
     let excluded = match call {
-        Call::IntersectSphere { .. } => "B² − 4AC < 0",
+        Call::IntersectSphere { .. } => "B² − 4C < 0",
         Call::IntersectPolygon { .. } => "d · n = 0",
         Call::Refract { .. } => "k < 0, total internal reflection",
         _ => "a zero length, a zero denominator",
@@ -410,7 +410,7 @@ fn sphere_far_root(call: &Call) -> Option<(Answer, String)> {
     (disc > 0.0 && near > 0.0 && far < *t_max).then(|| {
         (
             Answer::Hit(Some(far)),
-            "the far root taken: the hit is the smallest t > 0, t = (−B − √(B² − 4AC)) / 2A when \
+            "the far root taken: the hit is the smallest t > 0, t = (−B − √(B² − 4C)) / 2 when \
              it is positive"
                 .into(),
         )
@@ -471,12 +471,12 @@ fn sphere_miss(call: &Call, yours: &Answer, reference: &Answer) -> Option<String
     let (a, _, _, disc, _) = quadratic(call)?;
     match (yours, reference) {
         (Answer::Hit(None), Answer::Hit(Some(_))) if (a - 1.0).abs() > 1e-6 => Some(format!(
-            "a miss where there is a hit: with a non-unit direction (|d| = {}) the discriminant \
-             is B² − 4AC, with A = d · d",
+            "a miss where there is a hit: the lecture's B² − 4C takes a unit direction (A = d · d \
+             = 1); here |d| = {}, and the discriminant is B² − 4AC",
             ray.direction.length()
         )),
         (Answer::Hit(Some(_)), Answer::Hit(None)) if disc < 0.0 => {
-            Some("B² − 4AC < 0: the ray misses the sphere (slide 16)".into())
+            Some("B² − 4C < 0: the ray misses the sphere (slide 16)".into())
         }
         _ => None,
     }
@@ -917,12 +917,14 @@ fn refract_total_internal(call: &Call, yours: &Answer, reference: &Answer) -> Op
     let (.., k) = snell_parts(call)?;
     match (yours, reference) {
         (Answer::Direction(Some(_)), Answer::Direction(None)) => Some(format!(
-            "total internal reflection ignored: 1 − ηr² (1 − cos² θi) = {k:.4} < 0, the square \
-             root is imaginary and there is no refracted ray (return None)"
+            "total internal reflection ignored: 1 − ηr² (1 − cos² θi) = {} < 0, the square \
+             root is imaginary and there is no refracted ray (return None)",
+            digits(k)
         )),
         (Answer::Direction(None), Answer::Direction(Some(_))) => Some(format!(
             "None where the light gets through: total internal reflection only when \
-             1 − ηr² (1 − cos² θi) < 0, and here it is {k:.4}"
+             1 − ηr² (1 − cos² θi) < 0, and here it is {}",
+            digits(k)
         )),
         _ => None,
     }
@@ -1073,6 +1075,41 @@ mod tests {
             let (name, _) = named_hint_asking(&call, &yours, &reference, &ask).unwrap();
             assert_eq!(name, rule.name);
         }
+    }
+
+    #[test]
+    fn the_sphere_hints_write_the_discriminant_as_its_formula_does() {
+        let discriminant = crate::teach::explain::formulas::formula("sphere.discriminant").text;
+        assert_eq!(discriminant, "B² − 4C");
+        let ray = |d: Vec3| crate::ground::ray::Ray {
+            origin: Vec3::new(0.0, 0.0, -5.0),
+            direction: d,
+        };
+        let sphere = crate::geometry::sphere::Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+        };
+        let mut texts = Vec::new();
+        for (d, yours) in [
+            (Vec3::new(0.0, 0.0, 2.0), Answer::Hit(None)),
+            (Vec3::new(0.0, 1.0, 0.0), Answer::Hit(Some(1.0))),
+            (Vec3::Z, Answer::Hit(Some(f64::NAN))),
+            (Vec3::Z, Answer::Hit(Some(6.0))),
+        ] {
+            let call = Call::IntersectSphere {
+                ray: ray(d),
+                sphere,
+                t_max: f64::INFINITY,
+            };
+            texts.push(hint(&call, &yours, &call.run(&Robust)).unwrap());
+        }
+        for text in &texts {
+            assert!(
+                !text.contains("4AC") || text.contains(discriminant),
+                "{text} names B² − 4AC without the formula's {discriminant}"
+            );
+        }
+        assert!(texts[0].contains("B² − 4AC") && texts[0].contains(discriminant));
     }
 
     #[test]

@@ -33,8 +33,18 @@ fn points(x: f64) -> String {
     }
 }
 
+/// What a report has already printed: each set of formulas once, each mistake (a quantity
+/// with its hint) once, and what the ray numbers mean the first time a ray has two.
+#[derive(Default)]
+struct Seen {
+    formulas: Vec<Vec<String>>,
+    /// Each mistake's quantity and hint, with the case that showed it first.
+    mistakes: Vec<((String, Option<String>), String)>,
+    numbering: bool,
+}
+
 /// The lines that explain a finding, each starting with `indent`.
-fn finding_lines(finding: &Finding, indent: &str, seen: &mut Vec<Vec<String>>) -> Vec<String> {
+fn finding_lines(finding: &Finding, indent: &str, seen: &mut Seen) -> Vec<String> {
     let mut lines = Vec::new();
     let mut place = Vec::new();
     if let Some([x, y]) = finding.pixel {
@@ -60,7 +70,7 @@ fn finding_lines(finding: &Finding, indent: &str, seen: &mut Vec<Vec<String>>) -
     if !finding.detail.is_empty() {
         lines.push(finding.detail.clone());
     }
-    if !finding.inputs.is_empty() {
+    if finding.call.is_none() && !finding.inputs.is_empty() {
         let inputs: Vec<String> = finding
             .inputs
             .iter()
@@ -68,13 +78,13 @@ fn finding_lines(finding: &Finding, indent: &str, seen: &mut Vec<Vec<String>>) -
             .collect();
         lines.push(format!("inputs: {}", inputs.join("; ")));
     }
-    if seen.contains(&finding.formulas) {
+    if seen.formulas.contains(&finding.formulas) {
         lines.push("formulas: as above".to_string());
     } else {
         for formula in &finding.formulas {
             lines.push(format!("formula {formula}"));
         }
-        seen.push(finding.formulas.clone());
+        seen.formulas.push(finding.formulas.clone());
     }
     if let Some(hint) = &finding.hint {
         lines.push(format!("hint: {hint}"));
@@ -82,17 +92,85 @@ fn finding_lines(finding: &Finding, indent: &str, seen: &mut Vec<Vec<String>>) -
     lines.into_iter().map(|l| format!("{indent}{l}")).collect()
 }
 
-/// What a case's result says, beyond its line in the table; `seen` holds the formulas
-/// already printed (each set is printed once).
-fn case_details(result: &CaseResult, indent: &str, seen: &mut Vec<Vec<String>>) -> Vec<String> {
+/// What a case's result says, beyond its line in the table; a mistake already shown (the
+/// same quantity wrong, with the same hint) is one line that names the case that showed it.
+fn case_details(result: &CaseResult, indent: &str, seen: &mut Seen) -> Vec<String> {
     let mut lines = vec![format!("{indent}{}", result.summary)];
-    if let Some(finding) = &result.finding {
+    let repeated = result.finding.as_ref().and_then(|finding| {
+        let key = (
+            finding.quantity.clone(),
+            finding.hint.as_deref().map(without_numbers),
+        );
+        seen.mistakes
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, first)| (finding, first))
+    });
+    if let Some((finding, first)) = repeated {
+        lines[0] = format!(
+            "{indent}{}: the same mistake as in “{first}” above (yours {}, reference {})",
+            result.summary,
+            clip(&finding.yours),
+            clip(&finding.reference)
+        );
+    } else if let Some(finding) = &result.finding {
+        let key = (
+            finding.quantity.clone(),
+            finding.hint.as_deref().map(without_numbers),
+        );
+        seen.mistakes.push((key, result.name.clone()));
         lines.extend(finding_lines(finding, indent, seen));
     }
     for note in &result.notes {
         lines.push(format!("{indent}note: {note}"));
     }
+    explain_numbering(&mut lines, indent, seen);
     lines
+}
+
+/// After the first line that numbers a ray of the student's tree (`(B: #7)`), a line that
+/// says what the numbers are.
+fn explain_numbering(lines: &mut Vec<String>, indent: &str, seen: &mut Seen) {
+    if seen.numbering {
+        return;
+    }
+    if let Some(at) = lines.iter().position(|l| l.contains("(B: #")) {
+        lines.insert(
+            at + 1,
+            format!(
+                "{indent}(a ray's number is its place in the reference's tree; B: # is the \
+                 same ray's in yours, where the rays traced before it differ)"
+            ),
+        );
+        seen.numbering = true;
+    }
+}
+
+/// A hint with each number in it left out: the same mistake's hint at other inputs.
+fn without_numbers(hint: &str) -> String {
+    let mut text = String::with_capacity(hint.len());
+    let mut in_number = false;
+    for c in hint.chars() {
+        let numeric = c.is_ascii_digit() || (in_number && matches!(c, '.' | 'e' | '-'));
+        if numeric && !in_number {
+            text.push('#');
+        }
+        if !numeric {
+            text.push(c);
+        }
+        in_number = numeric;
+    }
+    text
+}
+
+/// A value cut to a length a one-line summary can hold.
+fn clip(text: &str) -> String {
+    const MOST: usize = 60;
+    if text.chars().count() <= MOST {
+        text.to_string()
+    } else {
+        text.chars().take(MOST).collect::<String>() + "…"
+    }
 }
 
 impl Report {
@@ -158,7 +236,7 @@ impl Report {
     #[must_use]
     pub fn to_text(&self) -> String {
         let mut text = self.header().join("\n") + "\n\n";
-        let mut seen = Vec::new();
+        let mut seen = Seen::default();
         let width = self
             .results
             .iter()
@@ -185,11 +263,13 @@ impl Report {
             );
             if result.status != Status::Passed || !result.notes.is_empty() {
                 let details = if result.status == Status::Passed {
-                    result
+                    let mut lines = result
                         .notes
                         .iter()
                         .map(|n| format!("      note: {n}"))
-                        .collect()
+                        .collect();
+                    explain_numbering(&mut lines, "      ", &mut seen);
+                    lines
                 } else {
                     case_details(result, "      ", &mut seen)
                 };
@@ -223,7 +303,7 @@ impl Report {
             );
         }
         let _ = writeln!(text, "\n**{}**", self.score_line());
-        let mut seen = Vec::new();
+        let mut seen = Seen::default();
         for r in self
             .results
             .iter()
@@ -257,7 +337,7 @@ impl Report {
                     "score": r.score,
                     "max_score": r.points,
                     "status": if r.status == Status::Passed { "passed" } else { "failed" },
-                    "output": format!("{:.2} s\n{}", r.seconds, case_details(r, "", &mut Vec::new()).join("\n")),
+                    "output": format!("{:.2} s\n{}", r.seconds, case_details(r, "", &mut Seen::default()).join("\n")),
                     "visibility": visibility,
                 })
             })

@@ -595,6 +595,37 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
     problems
 }
 
+/// The most lines a report may spend on one mistake: its finding once, and a line for each
+/// other case it breaks.
+const MOST_LINES_PER_MISTAKE: usize = 25;
+
+/// What is wrong with the length of a report of one mistake, and with its ray numbers: a
+/// number of the student's tree (`B: #`) is explained where it is first used.
+fn too_long(expect: &Expect, text: &str) -> Vec<String> {
+    let mut problems = Vec::new();
+    // A mistake shown in full has its call (a unit case) or its first ray (a scene case);
+    // each other case it breaks is one line.
+    let details = text.lines().filter(|l| l.starts_with("      ")).count();
+    let shown = text
+        .lines()
+        .filter(|l| l.starts_with("      call:") || l.starts_with("      first:"))
+        .count()
+        .max(1);
+    if matches!(expect, Expect::Wrong(_)) && details > MOST_LINES_PER_MISTAKE * shown {
+        problems.push(format!(
+            "{details} lines for {shown} mistake(s) (at most {MOST_LINES_PER_MISTAKE} each):\n{text}"
+        ));
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    let first = lines.iter().position(|l| l.contains("(B: #"));
+    if first.is_some_and(|i| !lines[i + 1].contains("B: # is the same ray's")) {
+        problems.push(format!(
+            "(B: #…) is not explained where it is first used:\n{text}"
+        ));
+    }
+    problems
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     // A child: NAME __case FILE INDEX.
@@ -657,7 +688,8 @@ fn main() -> ExitCode {
         if show {
             println!("{}", report.to_text());
         }
-        let problems = judge(&student.expect, &results);
+        let mut problems = judge(&student.expect, &results);
+        problems.extend(too_long(&student.expect, &report.to_text()));
         println!(
             "{} {}: {score}/{max} ({:.1} s)",
             if problems.is_empty() { "ok  " } else { "FAIL" },
