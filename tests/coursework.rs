@@ -327,6 +327,26 @@ fn coursework_new_writes_a_project_and_never_over_a_students_work() {
         "shadows",
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
+    // What it wrote is said on standard error, as every `wrote` line is.
+    assert!(out.stdout.is_empty(), "{}", text(&out.stdout));
+    assert!(text(&out.stderr).contains("wrote the shadows assignment"));
+    let quiet_dir = scratch("new-quiet").join("student");
+    let quiet = whitted(&[
+        "-q",
+        "coursework",
+        "new",
+        quiet_dir.to_str().unwrap(),
+        "--assignment",
+        "shadows",
+    ]);
+    assert!(quiet.status.success(), "{}", text(&quiet.stderr));
+    assert!(
+        quiet.stdout.is_empty() && quiet.stderr.is_empty(),
+        "-q says nothing: {}{}",
+        text(&quiet.stdout),
+        text(&quiet.stderr)
+    );
+    assert!(quiet_dir.join("src/lib.rs").is_file());
     for file in [
         "Cargo.toml",
         "Cargo.lock",

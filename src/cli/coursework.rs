@@ -133,7 +133,9 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 None => repository(new.path.as_deref())?,
             };
             let said = new_project(&new.folder, new.assignment, &dependency, new.force)?;
-            crate::output::print_stdout(&said);
+            if !super::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+                super::print_stderr(&said);
+            }
         }
         CourseworkCommand::Answers(answers) => {
             let filled = answered(&answers.file)?;
