@@ -205,6 +205,10 @@ macro_rules! dispatch {
                 let $k = &wrong::Loops;
                 $body
             }
+            other if other.starts_with("mutant: ") => {
+                let $k = &wrong::Mutant(wrong::Mutation::named(other));
+                $body
+            }
             other => panic!("no student named {other:?}"),
         }
     };
@@ -225,6 +229,8 @@ enum Expect {
     Wrong(&'static [(&'static str, &'static str, &'static str, &'static str)]),
     /// This case ends with this status, and every case has a result.
     Ends(&'static str, Status),
+    /// A unit case fails: a mutant of the reference's stages.
+    FailsAUnitCase,
 }
 
 struct Student {
@@ -513,6 +519,24 @@ fn students() -> Vec<Student> {
             Ends("straight on and grazing", Status::TimedOut),
         ),
     ]);
+    // Each mutant of the reference's stages, graded in the assignment of its method.
+    for (name, mutation) in wrong::Mutation::ALL {
+        use wrong::Mutation as M;
+        let assignment = match mutation {
+            M::AmbientWithoutKd
+            | M::AmbientWithoutColor
+            | M::DiffuseUnclamped
+            | M::DiffuseDropped
+            | M::HighlightDropped
+            | M::RvFlipped
+            | M::RvUnclamped
+            | M::ReachingDropped => Shading,
+            M::ShootsFlipped | M::FilterDropped => Shadows,
+            M::NormalNotFaced | M::TirFlipped | M::TirIgnored => Refraction,
+            _ => Recursion,
+        };
+        list.push(s(name, assignment, FailsAUnitCase));
+    }
     list
 }
 
@@ -580,6 +604,17 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
                         f.quantity
                     ));
                 }
+            }
+        }
+        Expect::FailsAUnitCase => {
+            if !results
+                .iter()
+                .any(|r| r.kind == "unit" && r.status != Status::Passed)
+            {
+                problems.push(
+                    "every unit case passes: a branch of the reference that no unit case exercises"
+                        .to_string(),
+                );
             }
         }
         Expect::Ends(case, status) => {
