@@ -53,6 +53,20 @@ pub fn catching<T>(f: impl FnOnce() -> T) -> Result<T, String> {
     result.map_err(|_| message.unwrap_or_else(|| "panicked".into()))
 }
 
+/// The hint for the student's wrong answer `yours` to `call`, asking the student's method
+/// about other inputs when two mistakes predict the same answer (a panic there is no
+/// answer).
+pub fn hint_asking<K: Stages>(
+    call: &Call,
+    yours: &Answer,
+    reference: &Answer,
+    student: &K,
+) -> Option<String> {
+    super::hints::hint_asking(call, yours, reference, &|probe| {
+        catching(|| probe.run(student)).ok()
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,18 +80,4 @@ mod tests {
         });
         assert!(outer.unwrap_err().contains("outer"));
     }
-}
-
-/// The hint for the student's wrong answer `yours` to `call`, asking the student's method
-/// about other inputs when two mistakes predict the same answer (a panic there is no
-/// answer).
-pub fn hint_asking<K: Stages>(
-    call: &Call,
-    yours: &Answer,
-    reference: &Answer,
-    student: &K,
-) -> Option<String> {
-    super::hints::hint_asking(call, yours, reference, &|probe| {
-        catching(|| probe.run(student)).ok()
-    })
 }
