@@ -17,7 +17,9 @@ use std::time::{Duration, Instant};
 
 use whitted::coursework::commands::cases_for;
 use whitted::coursework::grade::grade;
-use whitted::coursework::{child_main, Assignment, CaseResult, CheckOptions, Runner, Status};
+use whitted::coursework::{
+    child_main, Assignment, CaseResult, CheckOptions, Report, Runner, Status,
+};
 
 /// Runs `$body` with `$k` bound to the stages of the student named `$name`.
 macro_rules! dispatch {
@@ -143,6 +145,14 @@ macro_rules! dispatch {
                 let $k = &wrong::NoReaching;
                 $body
             }
+            "mirrored the wrong way" => {
+                let $k = &wrong::MirroredWrongSign;
+                $body
+            }
+            "rv unclamped" => {
+                let $k = &wrong::RvUnclamped;
+                $body
+            }
             "no offset" => {
                 let $k = &wrong::NoOffset;
                 $body
@@ -195,6 +205,10 @@ macro_rules! dispatch {
                 let $k = &wrong::Loops;
                 $body
             }
+            other if other.starts_with("mutant: ") => {
+                let $k = &wrong::Mutant(wrong::Mutation::named(other));
+                $body
+            }
             other => panic!("no student named {other:?}"),
         }
     };
@@ -215,6 +229,8 @@ enum Expect {
     Wrong(&'static [(&'static str, &'static str, &'static str, &'static str)]),
     /// This case ends with this status, and every case has a result.
     Ends(&'static str, Status),
+    /// A unit case fails: a mutant of the reference's stages.
+    FailsAUnitCase,
 }
 
 struct Student {
@@ -312,6 +328,27 @@ fn students() -> Vec<Student> {
             )]),
         ),
         s(
+            "mirrored the wrong way",
+            Shading,
+            Wrong(&[
+                ("the highlight", "local", "1 of 4", "Rl = 2 (n · L) n − L"),
+                (
+                    "two lights",
+                    "local",
+                    "#1 viewing (light 0)",
+                    "Rl = 2 (n · L) n − L",
+                ),
+            ]),
+        ),
+        s(
+            "rv unclamped",
+            Shading,
+            Wrong(&[
+                ("the highlight", "local", "4 of 4", "Rl · V < 0"),
+                ("two lights", "local", "#1 viewing (light 0)", "Rl · V < 0"),
+            ]),
+        ),
+        s(
             "no offset",
             Sphere,
             Wrong(&[
@@ -354,7 +391,7 @@ fn students() -> Vec<Student> {
                 (
                     "shadows through glass",
                     "transmittance",
-                    "viewing > refraction > shadow (light 0)",
+                    "#2 viewing > shadow (light 0)",
                     "(1 − Kt)",
                 ),
             ]),
@@ -390,7 +427,7 @@ fn students() -> Vec<Student> {
                 (
                     "mirrors and glass",
                     "weight",
-                    "viewing > reflection > refraction",
+                    "#6 viewing > refraction",
                     "both branches weighted by Ks",
                 ),
             ]),
@@ -482,6 +519,24 @@ fn students() -> Vec<Student> {
             Ends("straight on and grazing", Status::TimedOut),
         ),
     ]);
+    // Each mutant of the reference's stages, graded in the assignment of its method.
+    for (name, mutation) in wrong::Mutation::ALL {
+        use wrong::Mutation as M;
+        let assignment = match mutation {
+            M::AmbientWithoutKd
+            | M::AmbientWithoutColor
+            | M::DiffuseUnclamped
+            | M::DiffuseDropped
+            | M::HighlightDropped
+            | M::RvFlipped
+            | M::RvUnclamped
+            | M::ReachingDropped => Shading,
+            M::ShootsFlipped | M::FilterDropped => Shadows,
+            M::NormalNotFaced | M::TirFlipped | M::TirIgnored => Refraction,
+            _ => Recursion,
+        };
+        list.push(s(name, assignment, FailsAUnitCase));
+    }
     list
 }
 
@@ -551,6 +606,17 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
                 }
             }
         }
+        Expect::FailsAUnitCase => {
+            if !results
+                .iter()
+                .any(|r| r.kind == "unit" && r.status != Status::Passed)
+            {
+                problems.push(
+                    "every unit case passes: a branch of the reference that no unit case exercises"
+                        .to_string(),
+                );
+            }
+        }
         Expect::Ends(case, status) => {
             if !find(case).is_some_and(|r| r.status == *status) {
                 problems.push(format!(
@@ -560,6 +626,37 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
                 ));
             }
         }
+    }
+    problems
+}
+
+/// The most lines a report may spend on one mistake: its finding once, and a line for each
+/// other case it breaks.
+const MOST_LINES_PER_MISTAKE: usize = 25;
+
+/// What is wrong with the length of a report of one mistake, and with its ray numbers: a
+/// number of the student's tree (`B: #`) is explained where it is first used.
+fn too_long(expect: &Expect, text: &str) -> Vec<String> {
+    let mut problems = Vec::new();
+    // A mistake shown in full has its call (a unit case) or its first ray (a scene case);
+    // each other case it breaks is one line.
+    let details = text.lines().filter(|l| l.starts_with("      ")).count();
+    let shown = text
+        .lines()
+        .filter(|l| l.starts_with("      call:") || l.starts_with("      first:"))
+        .count()
+        .max(1);
+    if matches!(expect, Expect::Wrong(_)) && details > MOST_LINES_PER_MISTAKE * shown {
+        problems.push(format!(
+            "{details} lines for {shown} mistake(s) (at most {MOST_LINES_PER_MISTAKE} each):\n{text}"
+        ));
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    let first = lines.iter().position(|l| l.contains("(B: #"));
+    if first.is_some_and(|i| !lines[i + 1].contains("B: # is the same ray's")) {
+        problems.push(format!(
+            "(B: #…) is not explained where it is first used:\n{text}"
+        ));
     }
     problems
 }
@@ -585,6 +682,8 @@ fn main() -> ExitCode {
         };
     }
     let filters: Vec<&String> = args.iter().filter(|a| !a.starts_with('-')).collect();
+    // `--report`: print each student's report as `check` prints it.
+    let show = args.iter().any(|a| a == "--report");
     let program = std::env::current_exe().expect("this program's path");
     let started = Instant::now();
     let mut failures = Vec::new();
@@ -614,7 +713,18 @@ fn main() -> ExitCode {
         );
         let score: f64 = results.iter().map(|r| r.score).sum();
         let max: f64 = results.iter().map(|r| r.points).sum();
-        let problems = judge(&student.expect, &results);
+        let report = Report {
+            assignment: student.assignment,
+            files: Vec::new(),
+            skipped: Vec::new(),
+            results: results.clone(),
+            seconds: 0.0,
+        };
+        if show {
+            println!("{}", report.to_text());
+        }
+        let mut problems = judge(&student.expect, &results);
+        problems.extend(too_long(&student.expect, &report.to_text()));
         println!(
             "{} {}: {score}/{max} ({:.1} s)",
             if problems.is_empty() { "ok  " } else { "FAIL" },
