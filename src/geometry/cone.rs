@@ -1,5 +1,6 @@
-//! Stage 2d: ray-cone intersection, an open truncated cone without end caps (NFF's `c`
-//! record with different radii).
+//! Stage 2d: ray-cone intersection, an open truncated cone (NFF's `c` record with
+//! different radii), or with `capped` a solid closed by a disc at each end that has a radius
+//! ([`super::axial`]).
 //!
 //! The cone narrows from radius `rb` at the base centre `b` to `rt` at the top, `h` further
 //! along the unit axis `a`: at height `z = (p − b) · a` its radius is `r(z) = rb − k z` with
@@ -9,12 +10,13 @@
 //! differ as they do for the cylinder: the robust one moves the ray's origin next to the
 //! cone and takes the stable roots.
 
-use super::cylinder::{stable_roots, AxialError, AxisFrame, BoundingSphere, Shifted};
-use crate::ground::math::{Vec3, UNIT_ROUNDOFF};
+use super::axial::{self, Outline, Quadratic};
+use super::cylinder::{naive_cap_roots, AxialError, AxisFrame, BoundingSphere};
+use crate::ground::math::{gamma, Vec3, UNIT_ROUNDOFF};
 use crate::ground::ray::Ray;
 
-/// An open truncated cone: radius `rb` at the base, `rt ≤ rb` at the top (0 for a pointed
-/// cone), along the axis from `b` to `b + h a`.
+/// A truncated cone: radius `rb` at the base, `rt ≤ rb` at the top (0 for a pointed cone),
+/// along the axis from `b` to `b + h a`; an open surface unless `capped`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cone {
     /// The frame: base centre `b`, unit axis `a` towards the narrow end.
@@ -25,6 +27,9 @@ pub struct Cone {
     pub base_radius: f64,
     /// Radius `rt` at the top (`0 ≤ rt ≤ rb`).
     pub top_radius: f64,
+    /// Whether the ends are closed by discs (the base's, and the top's when `rt > 0`): a
+    /// solid, not an open surface.
+    pub capped: bool,
     /// The sphere around the cone that [`intersect_cone`] tests first.
     pub(crate) sphere: BoundingSphere,
 }
@@ -66,8 +71,29 @@ impl Cone {
             height,
             base_radius,
             top_radius,
+            capped: false,
             sphere: BoundingSphere::new(frame.base, top, base_radius),
         })
+    }
+
+    /// The same cone closed by a disc at each end that has a radius: a solid.
+    #[must_use]
+    pub fn with_caps(self) -> Self {
+        Self {
+            capped: true,
+            ..self
+        }
+    }
+
+    /// Its outline in the plane through the axis ([`Outline`]).
+    #[must_use]
+    pub fn outline(&self) -> Outline {
+        Outline {
+            height: self.height,
+            rb: self.base_radius,
+            rt: self.top_radius,
+            capped: self.capped,
+        }
     }
 
     /// The slope `k = (rb − rt) / h`: how much the radius shrinks per unit of height.
@@ -103,24 +129,29 @@ pub fn cone_quadratic(e: Vec3, d: Vec3, cone: &Cone) -> (f64, f64, f64) {
     )
 }
 
-/// Calls `root(t)` for each textbook root whose point lies between the cone's ends,
-/// nearer first.
+/// Calls `root(t)` for each textbook root whose point lies between the cone's ends (and,
+/// capped, each crossing of an end disc by the textbook plane formula), nearer first.
 pub fn cone_roots_naive(ray: &Ray, cone: &Cone, mut root: impl FnMut(f64)) {
+    let mut found = Vec::new();
     let e = cone.frame.to_local(ray.origin);
     let d = cone.frame.direction_to_local(ray.direction);
     let (a, b, c) = cone_quadratic(e, d, cone);
     let discriminant = b * b - 4.0 * a * c;
-    if a == 0.0 || discriminant < 0.0 {
-        return;
-    }
-    let s = discriminant.sqrt();
-    let (t0, t1) = ((-b - s) / (2.0 * a), (-b + s) / (2.0 * a));
-    let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
-    for t in [t0, t1] {
-        if (0.0..=cone.height).contains(&(e.z + t * d.z)) {
-            root(t);
+    if a != 0.0 && discriminant >= 0.0 {
+        let s = discriminant.sqrt();
+        let (t0, t1) = ((-b - s) / (2.0 * a), (-b + s) / (2.0 * a));
+        let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+        for t in [t0, t1] {
+            if (0.0..=cone.height).contains(&(e.z + t * d.z)) {
+                found.push(t);
+            }
         }
     }
+    naive_cap_roots(ray, &cone.frame, &cone.outline(), |t| found.push(t));
+    if cone.capped {
+        found.sort_by(f64::total_cmp);
+    }
+    found.into_iter().for_each(&mut root);
 }
 
 /// The ray's first hit with the open cone in `(t_min, t_max)`, by the lecture's method as
@@ -144,34 +175,68 @@ pub fn intersect_cone_naive(ray: &Ray, cone: &Cone, t_min: f64, t_max: f64) -> O
 }
 
 /// Calls `root(t)` for each root of the ray-cone quadratic whose point lies between the
-/// ends, nearer first, computed so that the roots keep their digits.
+/// ends (and, capped, each crossing of an end disc), nearer first, computed so that the roots
+/// keep their digits.
 ///
 /// ```text
-/// t_c = (m − e) · d      (m: the axis's midpoint; e' = e + t_c d is next to the cone)
+/// t_c = (m − e) · d      (m: the axis's middle; e' = e + t_c d is next to the cone)
 /// in the frame, from e':  A = dx² + dy² − k² dz²,  b = ex' dx + ey' dy + k dz (rb − k ez')
 ///                         C = ex'² + ey'² − (rb − k ez')²
+/// roots close together: e' moved to the point midway between them, t_c − b / A  (axial::solve)
 /// q = −(b + sign(b) √(b² − A C)),   t = t_c + q / A,  t_c + C / q     (t = t_c − C / 2b if A = 0)
 /// kept if 0 ≤ ez' + (t − t_c) dz ≤ h
 /// ```
-pub fn cone_roots(ray: &Ray, cone: &Cone, mut root: impl FnMut(f64)) {
+/// A ray into a flat cone (`h` much smaller than `rb`) meets both nappes of the double cone
+/// close together, near its tip: from the axis's middle the two roots share few digits, from
+/// the point between them all of them.
+pub fn cone_roots(ray: &Ray, cone: &Cone, root: impl FnMut(f64)) {
+    let solved = solve_cone(ray, cone);
+    if solved.roots.is_none() && !cone.capped {
+        return;
+    }
+    axial::emit(&solved, &cone.outline(), root);
+}
+
+/// The ray-cone quadratic solved from a well-placed origin ([`axial::solve`]).
+///
+/// ```text
+/// A = dx² + dy² − k² dz²,  b = ex dx + ey dy + k dz (rb − k ez),  C = ex² + ey² − (rb − k ez)²
+/// ```
+#[must_use]
+pub fn solve_cone(ray: &Ray, cone: &Cone) -> axial::Roots {
     let frame = &cone.frame;
     let centre = frame.base + (0.5 * cone.height) * frame.axis;
-    let s = Shifted::new(ray, frame, centre);
     let k = cone.slope();
-    let r_e = cone.base_radius - k * s.e.z;
-    let a = s.d.x * s.d.x + s.d.y * s.d.y - k * k * s.d.z * s.d.z;
-    let b = s.e.x * s.d.x + s.e.y * s.d.y + k * s.d.z * r_e;
-    let c = s.e.x * s.e.x + s.e.y * s.e.y - r_e * r_e;
-    let Some((r0, r1)) = stable_roots(a, b, c) else {
-        return;
-    };
-    let count = if r0 == r1 { 1 } else { 2 };
-    for r in [r0, r1].into_iter().take(count) {
-        let z = s.e.z + r * s.d.z;
-        if (0.0..=cone.height).contains(&z) {
-            root(s.t_c + r);
+    let rb = cone.base_radius;
+    axial::solve(ray, frame, centre, |e, d, t0| {
+        let r_e = rb - k * e.z;
+        let a = d.x * d.x + d.y * d.y - k * k * d.z * d.z;
+        let b = e.x * d.x + e.y * d.y + k * d.z * r_e;
+        let c = e.x * e.x + e.y * e.y - r_e * r_e;
+        // The rounding of r(ez), C and b, with the error ε of e's coordinates themselves.
+        let eps = axial::point_error(ray, frame, t0);
+        let r_error = gamma(3) * (rb + (k * e.z).abs()) + k.abs() * eps;
+        let across = e.x.abs() + e.y.abs();
+        let c_error = gamma(3) * (e.x * e.x + e.y * e.y + r_e * r_e)
+            + 2.0 * across * eps
+            + 2.0 * r_e.abs() * r_error
+            + 2.0 * eps * eps
+            + r_error * r_error;
+        let b_error = gamma(3) * ((e.x * d.x).abs() + (e.y * d.y).abs() + (k * d.z * r_e).abs())
+            + (d.x.abs() + d.y.abs()) * eps
+            + (k * d.z).abs() * r_error;
+        let a_error = gamma(3) * (d.x * d.x + d.y * d.y + k * k * d.z * d.z);
+        Quadratic {
+            a,
+            b,
+            c,
+            error: 2.0
+                * (a.abs() * c_error
+                    + a_error * c.abs()
+                    + 2.0 * b.abs() * b_error
+                    + gamma(3) * (b * b + (a * c).abs())),
         }
-    }
+    })
 }
 
 /// The smallest `t` that the robust roots can tell from zero.
@@ -220,10 +285,19 @@ pub fn intersect_cone(ray: &Ray, cone: &Cone, t_max: f64) -> Option<f64> {
 /// n = (p⊥ + k |p⊥| a) / (|p⊥| √(1 + k²))
 /// ```
 /// (the gradient of `x² + y² − (rb − k z)²`). At a pointed cone's tip, where `p⊥ = 0`, the
-/// axis. Normalised once more.
+/// surface has no normal (every direction of the wall meets there); the tracer takes the
+/// axis, out of the tip: the mean of the wall's normals around it. On a capped cone's end
+/// disc, the axis out of that end: `−a` at the base, `a` at the top. Normalised once more.
 #[must_use]
 pub fn cone_normal(cone: &Cone, p: Vec3) -> Vec3 {
     let a = cone.frame.axis;
+    if cone.capped {
+        match cone.outline().part(cone.frame.to_local(p)) {
+            axial::Part::Base => return -a,
+            axial::Part::Top => return a,
+            axial::Part::Wall => {}
+        }
+    }
     let f = p - cone.frame.base;
     let across = f - f.dot(a) * a;
     let length = across.length();
@@ -237,21 +311,17 @@ pub fn cone_normal(cone: &Cone, p: Vec3) -> Vec3 {
 /// The hit point at `t`, moved onto the surface, and a bound on its rounding error.
 ///
 /// ```text
-/// (x, y, z) = the point in the frame,  (x, y) ← r(z) (x, y) / √(x² + y²),  r(z) = rb − k z
+/// (x, y, z) = the point in the frame,  (ρ', z') = the wall's point nearest (√(x² + y²), z)
+/// (x, y) ← ρ' (x, y) / √(x² + y²),  z ← z'
 /// p' = b + x u + y v + z a,   |error| ≤ γ8 (|b| + |x u| + |y v| + |z a|)
 /// ```
+/// The point is moved along the wall's normal in the plane through the axis, not straight
+/// out from the axis: on a flat cone a little height is a lot of radius, and moving out from
+/// the axis would take the point far from the ray. On a capped cone, a point nearer an end
+/// disc is moved onto the disc ([`axial::hit_point`]).
 #[must_use]
 pub fn cone_hit_point(ray: &Ray, cone: &Cone, t: f64) -> (Vec3, Vec3) {
-    let frame = &cone.frame;
-    let mut local = frame.to_local(ray.at(t));
-    let across = (local.x * local.x + local.y * local.y).sqrt();
-    let radius = (cone.base_radius - cone.slope() * local.z).max(0.0);
-    if across > 0.0 && across.is_finite() {
-        let scale = radius / across;
-        local.x *= scale;
-        local.y *= scale;
-    }
-    frame.to_world(local)
+    axial::hit_point(ray, &cone.frame, &cone.outline(), t)
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
-//! Stage 2c: ray-cylinder intersection, an open tube without end caps (NFF's `c` record
-//! with equal radii).
+//! Stage 2c: ray-cylinder intersection, an open tube (NFF's `c` record with equal radii),
+//! or with `capped` a solid closed by a disc at each end ([`super::axial`]).
 //!
 //! The cylinder is the set of points at distance `R` from its axis, the segment from the
 //! base centre `b` along the unit axis `a` to the top, `0 ≤ (p − b) · a ≤ h`. As the
@@ -15,72 +15,13 @@
 
 use std::fmt;
 
+pub use super::axial::AxisFrame;
+use super::axial::{self, Outline, Quadratic};
 use crate::ground::math::{gamma, Vec3, UNIT_ROUNDOFF};
 use crate::ground::ray::Ray;
 
-/// An orthonormal frame along an axis: the base point `b`, two unit vectors `u`, `v`
-/// across the axis and the unit axis `a`, right-handed (`u × v = a`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AxisFrame {
-    /// The base point `b`, the origin of the frame.
-    pub base: Vec3,
-    /// First unit vector across the axis (local `x`).
-    pub u: Vec3,
-    /// Second unit vector across the axis (local `y`), `a × u`.
-    pub v: Vec3,
-    /// The unit axis `a` (local `z`).
-    pub axis: Vec3,
-}
-
-impl AxisFrame {
-    /// The frame at `base` along the unit vector `axis`; `u` is the axis crossed with the
-    /// coordinate axis it is least aligned with, so it is never a short vector.
-    #[must_use]
-    pub fn new(base: Vec3, axis: Vec3) -> Self {
-        let a = axis.abs();
-        let helper = if a.x <= a.y && a.x <= a.z {
-            Vec3::X
-        } else if a.y <= a.z {
-            Vec3::Y
-        } else {
-            Vec3::Z
-        };
-        let u = axis.cross(helper).normalize();
-        let v = axis.cross(u);
-        Self { base, u, v, axis }
-    }
-
-    /// A point in the frame's coordinates `(x, y, z)`.
-    #[must_use]
-    pub fn to_local(&self, p: Vec3) -> Vec3 {
-        let f = p - self.base;
-        Vec3::new(f.dot(self.u), f.dot(self.v), f.dot(self.axis))
-    }
-
-    /// A direction in the frame's coordinates.
-    #[must_use]
-    pub fn direction_to_local(&self, d: Vec3) -> Vec3 {
-        Vec3::new(d.dot(self.u), d.dot(self.v), d.dot(self.axis))
-    }
-
-    /// The world point of local coordinates `(x, y, z)` and a componentwise bound on its
-    /// rounding error: `p = b + x u + y v + z a`, `|error| ≤ γ8 (|b| + |x u| + |y v| + |z a|)`.
-    #[must_use]
-    pub fn to_world(&self, local: Vec3) -> (Vec3, Vec3) {
-        let (xu, yv, za) = (local.x * self.u, local.y * self.v, local.z * self.axis);
-        let point = self.base + xu + yv + za;
-        let error = gamma(8) * (self.base.abs() + xu.abs() + yv.abs() + za.abs());
-        (point, error)
-    }
-
-    /// A local direction back in world coordinates.
-    #[must_use]
-    pub fn direction_to_world(&self, d: Vec3) -> Vec3 {
-        d.x * self.u + d.y * self.v + d.z * self.axis
-    }
-}
-
-/// An open cylinder (no end caps): radius `R` around the axis from `b` to `b + h a`.
+/// A cylinder: radius `R` around the axis from `b` to `b + h a`; an open tube (a surface)
+/// unless `capped`, then a closed solid with a disc at each end ([`super::axial`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cylinder {
     /// The frame: base centre `b`, unit axis `a` and two unit vectors across it.
@@ -89,6 +30,8 @@ pub struct Cylinder {
     pub height: f64,
     /// Radius `R` (> 0).
     pub radius: f64,
+    /// Whether the ends are closed by discs: a solid, not an open tube.
+    pub capped: bool,
     /// The sphere around the cylinder that [`intersect_cylinder`] tests first.
     pub(crate) sphere: BoundingSphere,
 }
@@ -131,14 +74,35 @@ impl Cylinder {
             frame,
             height,
             radius,
+            capped: false,
             sphere: BoundingSphere::new(frame.base, top, radius),
         })
+    }
+
+    /// The same cylinder closed by a disc at each end: a solid.
+    #[must_use]
+    pub fn with_caps(self) -> Self {
+        Self {
+            capped: true,
+            ..self
+        }
     }
 
     /// The top end's centre `b + h a`.
     #[must_use]
     pub fn top(&self) -> Vec3 {
         self.frame.base + self.height * self.frame.axis
+    }
+
+    /// Its outline in the plane through the axis ([`Outline`]).
+    #[must_use]
+    pub fn outline(&self) -> Outline {
+        Outline {
+            height: self.height,
+            rb: self.radius,
+            rt: self.radius,
+            capped: self.capped,
+        }
     }
 }
 
@@ -195,94 +159,95 @@ pub fn intersect_cylinder_naive(
 
 /// Calls `root(t)` for each textbook root whose point lies between the cylinder's ends,
 /// nearer first.
+/// A capped cylinder's end discs are crossed where the textbook plane formula puts them
+/// ([`naive_cap_roots`]), and all the crossings are then given in order.
 pub fn cylinder_roots_naive(ray: &Ray, cylinder: &Cylinder, mut root: impl FnMut(f64)) {
+    let mut found = Vec::new();
     let (a, b, c) = cylinder_quadratic(ray, cylinder);
     let discriminant = b * b - 4.0 * a * c;
-    if a == 0.0 || discriminant < 0.0 {
-        return;
-    }
-    let s = discriminant.sqrt();
-    for t in [(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)] {
-        let z = (ray.at(t) - cylinder.frame.base).dot(cylinder.frame.axis);
-        if (0.0..=cylinder.height).contains(&z) {
-            root(t);
+    if a != 0.0 && discriminant >= 0.0 {
+        let s = discriminant.sqrt();
+        for t in [(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)] {
+            let z = (ray.at(t) - cylinder.frame.base).dot(cylinder.frame.axis);
+            if (0.0..=cylinder.height).contains(&z) {
+                found.push(t);
+            }
         }
     }
+    naive_cap_roots(ray, &cylinder.frame, &cylinder.outline(), |t| found.push(t));
+    if cylinder.capped {
+        found.sort_by(f64::total_cmp);
+    }
+    found.into_iter().for_each(&mut root);
 }
 
-/// The ray moved next to an axial shape: the local origin and direction after moving the
-/// origin along the ray to `t_c`, the point of the ray's line closest to `centre`.
-pub(crate) struct Shifted {
-    /// How far the origin moved along the ray.
-    pub(crate) t_c: f64,
-    /// The moved origin in the shape's frame.
-    pub(crate) e: Vec3,
-    /// The direction in the shape's frame.
-    pub(crate) d: Vec3,
-}
-
-impl Shifted {
-    pub(crate) fn new(ray: &Ray, frame: &AxisFrame, centre: Vec3) -> Self {
-        let t_c = (centre - ray.origin).dot(ray.direction);
-        Self {
-            t_c,
-            e: frame.to_local(ray.origin + t_c * ray.direction),
-            d: frame.direction_to_local(ray.direction),
-        }
-    }
-}
-
-/// The two roots of `a t² + 2 b t + c = 0` by the stable formula (no subtraction of nearly
-/// equal numbers), smaller first; the one root when `a = 0`; `None` when there is none.
-pub(crate) fn stable_roots(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
-    if a == 0.0 {
-        return (b != 0.0).then(|| {
-            let t = -c / (2.0 * b);
-            (t, t)
-        });
-    }
-    let quarter_discriminant = b * b - a * c;
-    if quarter_discriminant < 0.0 {
-        return None;
-    }
-    let q = -(b + quarter_discriminant.sqrt().copysign(b));
-    if q == 0.0 {
-        return Some((0.0, 0.0));
-    }
-    let (t0, t1) = (q / a, c / q);
-    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+/// The textbook crossings of a capped shape's end discs, from the ray's own origin.
+///
+/// ```text
+/// t = (z_cap − ez) / dz  (in the frame),   kept if the point is within the disc's radius
+/// ```
+pub(crate) fn naive_cap_roots(
+    ray: &Ray,
+    frame: &AxisFrame,
+    outline: &Outline,
+    root: impl FnMut(f64),
+) {
+    let e = frame.to_local(ray.origin);
+    let d = frame.direction_to_local(ray.direction);
+    axial::cap_roots(outline, e, d, root);
 }
 
 /// Calls `root(t)` for each root of the ray-cylinder quadratic whose point lies between
-/// the ends, nearer first, computed so that the roots keep their digits.
+/// the ends (and, capped, each crossing of an end disc), nearer first, computed so that the
+/// roots keep their digits.
 ///
 /// ```text
-/// t_c = (m − e) · d      (m: the axis's midpoint; e' = e + t_c d is next to the cylinder)
+/// t_c = (m − e) · d      (m: the axis's middle; e' = e + t_c d is next to the cylinder)
 /// in the frame:  A = dx² + dy²,  b = ex' dx + ey' dy,  C = ex'² + ey'² − R²
+/// roots close together: e' moved to the point midway between them, t_c − b / A  (axial::solve)
 /// q = −(b + sign(b) √(b² − A C)),   t = t_c + q / A,  t_c + C / q
 /// kept if 0 ≤ ez' + (t − t_c) dz ≤ h
 /// ```
 /// Far from the cylinder, `C` of the unmoved origin is a difference of two huge numbers;
 /// from `e'` every coefficient is of the cylinder's size.
-pub fn cylinder_roots(ray: &Ray, cylinder: &Cylinder, mut root: impl FnMut(f64)) {
+pub fn cylinder_roots(ray: &Ray, cylinder: &Cylinder, root: impl FnMut(f64)) {
+    let solved = solve_cylinder(ray, cylinder);
+    if solved.roots.is_none() && !cylinder.capped {
+        return;
+    }
+    axial::emit(&solved, &cylinder.outline(), root);
+}
+
+/// The ray-cylinder quadratic solved from a well-placed origin ([`axial::solve`]).
+///
+/// ```text
+/// A = dx² + dy²,  b = ex dx + ey dy,  C = ex² + ey² − R²      (in the frame, from e)
+/// ```
+#[must_use]
+pub fn solve_cylinder(ray: &Ray, cylinder: &Cylinder) -> axial::Roots {
     let frame = &cylinder.frame;
     let centre = frame.base + (0.5 * cylinder.height) * frame.axis;
-    let s = Shifted::new(ray, frame, centre);
-    let a = s.d.x * s.d.x + s.d.y * s.d.y;
-    if a == 0.0 {
-        return;
-    }
-    let b = s.e.x * s.d.x + s.e.y * s.d.y;
-    let c = s.e.x * s.e.x + s.e.y * s.e.y - cylinder.radius * cylinder.radius;
-    let Some((r0, r1)) = stable_roots(a, b, c) else {
-        return;
-    };
-    for r in [r0, r1] {
-        let z = s.e.z + r * s.d.z;
-        if (0.0..=cylinder.height).contains(&z) {
-            root(s.t_c + r);
+    let radius = cylinder.radius;
+    axial::solve(ray, frame, centre, |e, d, t0| {
+        let a = d.x * d.x + d.y * d.y;
+        let b = e.x * d.x + e.y * d.y;
+        let c = e.x * e.x + e.y * e.y - radius * radius;
+        // The rounding of C and of b, with the error ε of e's coordinates themselves.
+        let eps = axial::point_error(ray, frame, t0);
+        let across = e.x.abs() + e.y.abs();
+        let c_error = gamma(3) * (e.x * e.x + e.y * e.y + radius * radius)
+            + 2.0 * across * eps
+            + 2.0 * eps * eps;
+        let b_error = gamma(2) * (e.x * d.x).abs().max((e.y * d.y).abs()) * 2.0
+            + (d.x.abs() + d.y.abs()) * eps;
+        Quadratic {
+            a,
+            b,
+            c,
+            error: 2.0
+                * (a * c_error + 2.0 * b.abs() * b_error + gamma(3) * (b * b + (a * c).abs())),
         }
-    }
+    })
 }
 
 /// The smallest `t` that the robust roots can tell from zero.
@@ -378,10 +343,18 @@ impl BoundingSphere {
 /// ```text
 /// n = (p − b − ((p − b) · a) a) / R
 /// ```
-/// Normalised once more, so that it is unit even when `p` is a little off the surface.
+/// Normalised once more, so that it is unit even when `p` is a little off the surface. On a
+/// capped cylinder's end disc, the axis out of that end: `−a` at the base, `a` at the top.
 #[must_use]
 pub fn cylinder_normal(cylinder: &Cylinder, p: Vec3) -> Vec3 {
     let a = cylinder.frame.axis;
+    if cylinder.capped {
+        match cylinder.outline().part(cylinder.frame.to_local(p)) {
+            axial::Part::Base => return -a,
+            axial::Part::Top => return a,
+            axial::Part::Wall => {}
+        }
+    }
     let f = p - cylinder.frame.base;
     ((f - f.dot(a) * a) / cylinder.radius)
         .try_normalize()
@@ -391,20 +364,14 @@ pub fn cylinder_normal(cylinder: &Cylinder, p: Vec3) -> Vec3 {
 /// The hit point at `t`, moved onto the surface, and a bound on its rounding error.
 ///
 /// ```text
-/// (x, y, z) = the point in the frame,  (x, y) ← R (x, y) / √(x² + y²)
+/// (x, y, z) = the point in the frame,  (x, y) ← R (x, y) / √(x² + y²)   (on the wall)
 /// p' = b + x u + y v + z a,   |error| ≤ γ8 (|b| + |x u| + |y v| + |z a|)
 /// ```
+/// On a capped cylinder, a point nearer an end disc is moved onto the disc instead
+/// ([`axial::hit_point`]).
 #[must_use]
 pub fn cylinder_hit_point(ray: &Ray, cylinder: &Cylinder, t: f64) -> (Vec3, Vec3) {
-    let frame = &cylinder.frame;
-    let mut local = frame.to_local(ray.at(t));
-    let across = (local.x * local.x + local.y * local.y).sqrt();
-    if across > 0.0 && across.is_finite() {
-        let scale = cylinder.radius / across;
-        local.x *= scale;
-        local.y *= scale;
-    }
-    frame.to_world(local)
+    axial::hit_point(ray, &cylinder.frame, &cylinder.outline(), t)
 }
 
 /// Texture coordinates on the cylinder: around the axis and along it.

@@ -7,6 +7,7 @@
 //! (point, error bound, normal) is computed once, for the closest hit only.
 
 pub mod aabb;
+pub mod axial;
 pub mod bounds;
 pub mod cone;
 pub mod crossings;
@@ -41,9 +42,9 @@ pub enum Shape {
     Sphere(Sphere),
     /// A planar polygon: convex (the lecture's edge test) or concave (the crossings test).
     Polygon(Polygon),
-    /// An open cylinder, without end caps.
+    /// A cylinder: an open tube, or capped, a solid.
     Cylinder(Cylinder),
-    /// An open truncated cone, without end caps.
+    /// A truncated cone: open, or capped, a solid.
     Cone(Cone),
     /// A triangle, with vertex normals when it is smooth.
     Triangle(Triangle),
@@ -192,6 +193,19 @@ impl Shape {
                     None => Vec2::new(b[1], b[2]),
                 }
             }
+        }
+    }
+
+    /// True for an open cylinder or cone: a sheet without an inside, which a ray enters and
+    /// leaves at the same point ([`axial`]). A sphere, a capped cylinder or cone, and the
+    /// polygons and triangles that closed solids are made of, have an inside behind their
+    /// outward normal.
+    #[must_use]
+    pub fn is_sheet(&self) -> bool {
+        match self {
+            Self::Cylinder(c) => !c.capped,
+            Self::Cone(c) => !c.capped,
+            _ => false,
         }
     }
 

@@ -18,6 +18,7 @@ use crate::ground::math::{gamma, max_axis, Vec2, Vec3};
 use crate::ground::ray::Ray;
 
 mod error;
+pub mod simple;
 pub use error::PolygonError;
 
 /// A planar polygon, convex unless it was made with [`Polygon::with_concave`]. Its front is
@@ -271,29 +272,14 @@ fn winds_more_than_once(vertices: &[Vec3], normal: Vec3) -> bool {
     turning > 1.5 * std::f64::consts::TAU
 }
 
-/// The first pair of edges of the outline that cross each other properly (each one's ends
-/// strictly on both sides of the other's line), in the coordinate plane where the polygon
-/// projects largest; `None` for a simple outline. Edge `i` runs from vertex `i` to the next.
+/// The first pair of edges of the outline found to cross each other (each one's ends
+/// strictly on both sides of the other's line, by exact orientations), in the coordinate
+/// plane where the polygon projects largest; `None` for a simple outline. Edge `i` runs from
+/// vertex `i` to the next. A sweep over the edges ([`simple::first_crossing`]), `O(n log n)`.
 fn crossing_edges(vertices: &[Vec3], normal: Vec3) -> Option<(usize, usize)> {
     let (i, j) = dominant_plane(normal);
     let p: Vec<Vec2> = vertices.iter().map(|v| Vec2::new(v[i], v[j])).collect();
-    let n = p.len();
-    let side = |a: Vec2, b: Vec2, c: Vec2| (b - a).perp_dot(c - a);
-    for first in 0..n {
-        let (a, b) = (p[first], p[(first + 1) % n]);
-        for second in first + 2..n {
-            if (second + 1) % n == first {
-                continue;
-            }
-            let (c, d) = (p[second], p[(second + 1) % n]);
-            let (s1, s2) = (side(a, b, c), side(a, b, d));
-            let (s3, s4) = (side(c, d, a), side(c, d, b));
-            if s1 * s2 < 0.0 && s3 * s4 < 0.0 {
-                return Some((first, second));
-            }
-        }
-    }
-    None
+    simple::first_crossing(&p)
 }
 
 /// True when every vertex lies within the tolerance of the line through the first vertex

@@ -38,8 +38,8 @@ pub const MAX_COEFFICIENT: f64 = 100.0;
 /// The largest index of refraction; the smallest is its inverse.
 pub const MAX_IOR: f64 = 100.0;
 
-/// The largest number of vertices one polygon may have (a concave polygon's outline is
-/// checked for crossing edges, which takes time in the square of the count).
+/// The largest number of vertices one polygon may have: every intersection test of the
+/// polygon visits each of them.
 pub const MAX_POLYGON_VERTICES: u64 = 10_000;
 
 /// The largest OBJ file a mesh may read, in bytes (checked before reading it).

@@ -218,6 +218,9 @@ pub(super) struct CylinderFile {
     pub(super) base: [f64; 3],
     pub(super) top: [f64; 3],
     pub(super) radius: f64,
+    /// Closed by a disc at each end: a solid (an open tube is a surface).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub(super) capped: bool,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -227,6 +230,9 @@ pub(super) struct ConeFile {
     pub(super) base_radius: f64,
     pub(super) top: [f64; 3],
     pub(super) top_radius: f64,
+    /// Closed by a disc at each end that has a radius: a solid.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub(super) capped: bool,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

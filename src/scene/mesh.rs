@@ -1,13 +1,15 @@
 //! OBJ meshes: a scene object `{"mesh": {"obj": "file.obj", ...}}` becomes one triangle
-//! object per face triangle, read with the `tobj` crate and placed by a uniform scale, a
+//! object per face triangle, read by [`super::obj`] and placed by a uniform scale, a
 //! rotation and a translation. The file's size and its number of triangles are checked
-//! against the limits before anything is allocated for them.
+//! against the limits before anything is allocated for them; a mistake in the file is
+//! named by its line and column there.
 
 use std::io::Read;
 use std::path::Path;
 
 use super::check::{Checker, LoadOptions, MAX_COORDINATE};
 use super::file::MeshFile;
+use super::obj::{count_triangles, Corner, Obj, NONE};
 use crate::geometry::{Shape, Triangle};
 use crate::ground::math::{Vec2, Vec3};
 
@@ -26,16 +28,6 @@ impl Placement {
     fn normal(&self, n: Vec3) -> Vec3 {
         self.rotation * n
     }
-}
-
-/// The number of triangles the faces of an OBJ text make once split into fans (a face of
-/// `n` vertices gives `n − 2`), counted without parsing anything else.
-#[must_use]
-pub fn count_triangles(text: &str) -> u64 {
-    text.lines()
-        .filter_map(|line| line.trim_start().strip_prefix("f "))
-        .map(|rest| (rest.split_whitespace().count() as u64).saturating_sub(2))
-        .sum()
 }
 
 /// The triangles of the mesh `m` (relative paths from `base`), every problem reported at
@@ -70,23 +62,39 @@ pub(super) fn build_mesh(
         return Vec::new();
     }
     *triangles = total;
-    let Some(models) = parse_obj(&text, &path, &obj_at, check) else {
-        return Vec::new();
-    };
     let capacity = usize::try_from(count).unwrap_or(0);
+    let obj = match super::obj::parse(&text, capacity) {
+        Ok(obj) => obj,
+        Err(e) => {
+            check.fail(
+                obj_at,
+                format!(
+                    "\"{shown}\" line {}, column {}: {}",
+                    e.line, e.column, e.message
+                ),
+            );
+            return Vec::new();
+        }
+    };
     let faces = Faces {
         placement: &placement,
         smooth: m.smooth,
         at,
         path: &path,
     };
-    let Some((shapes, degenerate)) = faces.triangles(&models, capacity, check) else {
+    let Some((shapes, degenerate)) = faces.triangles(&obj, check) else {
         return Vec::new();
     };
     if degenerate > 0 {
         check.warn(
             format!("{at}.mesh.obj"),
             format!("{degenerate} triangles of \"{shown}\" have no area (or a zero normal) and are left out"),
+        );
+    }
+    if shapes.is_empty() {
+        check.warn(
+            format!("{at}.mesh.obj"),
+            format!("\"{shown}\" gives no triangles (it has no faces, or none with an area): the mesh adds nothing to the scene"),
         );
     }
     shapes
@@ -137,36 +145,7 @@ fn read_obj(
     Some(text)
 }
 
-/// The models of an OBJ text, its faces split into triangles (points and lines left out,
-/// materials not read); a problem at `obj_at` if it is not valid OBJ.
-fn parse_obj(
-    text: &str,
-    path: &Path,
-    obj_at: &str,
-    check: &mut Checker,
-) -> Option<Vec<tobj::Model>> {
-    let load = tobj::LoadOptions {
-        single_index: true,
-        triangulate: true,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let parsed = tobj::load_obj_buf(&mut text.as_bytes(), &load, |_| {
-        Ok((Vec::new(), Default::default()))
-    });
-    match parsed {
-        Ok((models, _)) => Some(models),
-        Err(err) => {
-            check.fail(
-                obj_at,
-                format!("\"{}\" is not a valid OBJ file: {err}", path.display()),
-            );
-            None
-        }
-    }
-}
-
-/// How the faces of a mesh's models become triangles: placed, with the file's normals
+/// How the triangles of an OBJ file become the scene's: placed, with the file's normals
 /// when the mesh is smooth, problems reported at the object `at` naming the file `path`.
 struct Faces<'a> {
     placement: &'a Placement,
@@ -176,98 +155,61 @@ struct Faces<'a> {
 }
 
 impl Faces<'_> {
-    /// The triangles of every face of `models`, and the number left out for having no
-    /// area; `None` (with a problem) when a face names a vertex the file does not have or
-    /// a placed vertex is beyond [`MAX_COORDINATE`].
-    fn triangles(
-        &self,
-        models: &[tobj::Model],
-        capacity: usize,
-        check: &mut Checker,
-    ) -> Option<(Vec<Shape>, u64)> {
-        let mut shapes = Vec::with_capacity(capacity);
+    /// The triangles of `obj`, and the number left out for having no area (or a zero
+    /// normal); `None` (with a problem) when a placed vertex is beyond [`MAX_COORDINATE`]
+    /// or a normal or texture coordinate is.
+    ///
+    /// A triangle is smooth when the mesh is and each of its three corners names a normal
+    /// (`v//vn`, `v/vt/vn`): the normals are those its own corners name. It has texture
+    /// coordinates when each corner names one.
+    fn triangles(&self, obj: &Obj, check: &mut Checker) -> Option<(Vec<Shape>, u64)> {
+        let placed: Vec<Vec3> = obj
+            .positions
+            .iter()
+            .map(|&p| self.placement.point(p))
+            .collect();
+        if let Some(line) = self.too_large(obj, &placed) {
+            check.fail(
+                format!("{}.mesh", self.at),
+                format!(
+                    "\"{}\" line {line}: a number, placed, is beyond {MAX_COORDINATE:e}",
+                    self.path.display()
+                ),
+            );
+            return None;
+        }
+        let mut shapes = Vec::with_capacity(obj.triangles.len());
         let mut degenerate = 0_u64;
-        for model in models {
-            let mesh = &model.mesh;
-            let smooth = self.smooth && !mesh.normals.is_empty();
-            for face in mesh.indices.chunks_exact(3) {
-                let corners = self.corners(mesh, face, check)?;
-                let normals = smooth.then(|| self.normals(mesh, face)).flatten();
-                let uvs = (!mesh.texcoords.is_empty())
-                    .then(|| face_uvs(mesh, face))
-                    .flatten();
-                match Triangle::new(corners, normals, uvs) {
-                    Ok(triangle) => shapes.push(Shape::Triangle(triangle)),
-                    Err(_) => degenerate += 1,
-                }
+        for (corners, _) in &obj.triangles {
+            let vertices = corners.map(|c| placed[c.v as usize]);
+            let normals = (self.smooth && corners.iter().all(|c| c.vn != NONE))
+                .then(|| corners.map(|c| self.placement.normal(obj.normals[c.vn as usize])));
+            let uvs = corners
+                .iter()
+                .all(|c| c.vt != NONE)
+                .then(|| corners.map(|c| obj.uvs[c.vt as usize]));
+            match Triangle::new(vertices, normals, uvs) {
+                Ok(triangle) => shapes.push(Shape::Triangle(triangle)),
+                Err(_) => degenerate += 1,
             }
         }
         Some((shapes, degenerate))
     }
 
-    /// The face's three corners, placed and checked.
-    fn corners(&self, mesh: &tobj::Mesh, face: &[u32], check: &mut Checker) -> Option<[Vec3; 3]> {
-        let at = self.at;
-        let shown = self.path.display();
-        let corners: Option<Vec<Vec3>> = face
-            .iter()
-            .map(|&i| vector_at(&mesh.positions, i).map(|p| self.placement.point(p)))
-            .collect();
-        let Some(corners) = corners else {
-            check.fail(
-                format!("{at}.mesh.obj"),
-                format!("\"{shown}\" refers to a vertex it does not have"),
-            );
-            return None;
-        };
-        if corners
-            .iter()
-            .any(|p| !p.is_finite() || p.abs().max_element() > MAX_COORDINATE)
-        {
-            check.fail(
-                format!("{at}.mesh"),
-                format!("a vertex of \"{shown}\", placed, is beyond {MAX_COORDINATE:e}"),
-            );
-            return None;
-        }
-        Some([corners[0], corners[1], corners[2]])
-    }
-
-    /// The file's normals at the face's corners, turned with the mesh; `None` if one is
-    /// missing.
-    fn normals(&self, mesh: &tobj::Mesh, face: &[u32]) -> Option<[Vec3; 3]> {
-        let n: Option<Vec<Vec3>> = face
-            .iter()
-            .map(|&i| vector_at(&mesh.normals, i).map(|n| self.placement.normal(n)))
-            .collect();
-        n.map(|n| [n[0], n[1], n[2]])
-    }
-}
-
-/// The vector at index `i` of a flat list of coordinates, `(data[3i], data[3i+1],
-/// data[3i+2])`; `None` past its end.
-fn vector_at(data: &[f64], i: u32) -> Option<Vec3> {
-    let i = usize::try_from(i).ok()? * 3;
-    Some(Vec3::new(
-        *data.get(i)?,
-        *data.get(i + 1)?,
-        *data.get(i + 2)?,
-    ))
-}
-
-/// The file's texture coordinates at the face's corners; `None` if one is missing.
-fn face_uvs(mesh: &tobj::Mesh, face: &[u32]) -> Option<[Vec2; 3]> {
-    let uv: Option<Vec<Vec2>> = face
-        .iter()
-        .map(|&i| {
-            let i = usize::try_from(i).ok()? * 2;
-            Some(Vec2::new(
-                *mesh.texcoords.get(i)?,
-                *mesh.texcoords.get(i + 1)?,
-            ))
+    /// The line of the first face whose placed vertex, normal or texture coordinate is
+    /// beyond [`MAX_COORDINATE`] (or not finite once placed).
+    fn too_large(&self, obj: &Obj, placed: &[Vec3]) -> Option<u32> {
+        let bad = |v: Vec3| !v.is_finite() || v.abs().max_element() > MAX_COORDINATE;
+        let bad_uv = |v: Vec2| !v.is_finite() || v.abs().max_element() > MAX_COORDINATE;
+        obj.triangles.iter().find_map(|(corners, line)| {
+            let wrong = |c: &Corner| {
+                bad(placed[c.v as usize])
+                    || (c.vn != NONE && bad(obj.normals[c.vn as usize]))
+                    || (c.vt != NONE && bad_uv(obj.uvs[c.vt as usize]))
+            };
+            corners.iter().any(wrong).then_some(*line)
         })
-        .collect();
-    uv.map(|uv| [uv[0], uv[1], uv[2]])
+    }
 }
 
 /// The mesh's scale, rotation and translation, checked.
@@ -304,15 +246,4 @@ fn placement(m: &MeshFile, at: &str, check: &mut Checker) -> Option<Placement> {
         rotation,
         translate: Vec3::from_array(m.translate),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn triangles_are_counted_before_parsing() {
-        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n  f 1 2 3\n# f 1 2 3\nfoo\n";
-        assert_eq!(count_triangles(text), 3);
-    }
 }

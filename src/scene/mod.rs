@@ -22,6 +22,7 @@ pub mod light;
 pub mod material;
 mod mesh;
 pub mod nff;
+mod obj;
 mod read;
 mod shapes;
 pub mod spans;

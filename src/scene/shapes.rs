@@ -1,5 +1,5 @@
 //! Building the shapes beyond the lecture's sphere and polygon: triangles (with vertex
-//! normals), open cylinders and open cones. Each value is checked as it is built, with the
+//! normals), cylinders and cones (open, or capped). Each value is checked as it is built, with the
 //! JSON path of what is wrong.
 
 use super::check::{Checker, MAX_COORDINATE};
@@ -76,6 +76,7 @@ fn build_cylinder(c: &CylinderFile, at: &str, check: &mut Checker) -> Option<Sha
         return None;
     }
     match Cylinder::new(Vec3::from_array(c.base), Vec3::from_array(c.top), c.radius) {
+        Ok(cylinder) if c.capped => Some(Shape::Cylinder(cylinder.with_caps())),
         Ok(cylinder) => Some(Shape::Cylinder(cylinder)),
         Err(why) => {
             no_axis(check, at, "cylinder", why);
@@ -105,6 +106,7 @@ fn build_cone(c: &ConeFile, at: &str, check: &mut Checker) -> Option<Shape> {
         Vec3::from_array(c.top),
         c.top_radius,
     ) {
+        Ok(cone) if c.capped => Some(Shape::Cone(cone.with_caps())),
         Ok(cone) => Some(Shape::Cone(cone)),
         Err(why) => {
             no_axis(check, at, "cone", why);

@@ -40,6 +40,8 @@ struct Hit {
     n: Vec3,
     /// True when the ray met the surface from behind: it was inside the object.
     inside: bool,
+    /// True on an open cylinder or cone: a sheet, entered and left at the same point.
+    sheet: bool,
     /// The surface colour (the texel when textured).
     color: Color,
 }
@@ -198,6 +200,7 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
             surface,
             n,
             inside,
+            sheet: shape.is_sheet(),
             color,
         }
     }
@@ -438,7 +441,9 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
     /// Entering the object adds its medium to the stack; leaving it removes it. The medium
     /// the ray is in is the innermost one still open (Ray Tracing Gems ch. 11): a ray
     /// leaving B while still inside an overlapping C goes from C to C. A ray that leaves an
-    /// object it never entered (the eye inside the glass) was in that object's medium. The
+    /// object it never entered (the eye inside the glass) was in that object's medium. An
+    /// open cylinder or cone is a sheet, not a solid: the ray crosses it in the medium it is
+    /// in (`ηi = ηt`, no bending, no total internal reflection), from either side. The
     /// refraction unit is given the normal on the outside of the surface, and turns it to
     /// face the ray itself (slides 25-26).
     fn refraction_branch(
@@ -464,7 +469,11 @@ impl<K: Stages, A: Accel> Pass<'_, K, A> {
             return Branch::Skip(child, reason);
         }
         let ior = |m: Option<usize>| m.map_or(1.0, |m| materials[m].ior);
-        let (eta_i, eta_t, beyond) = if hit.inside {
+        let (eta_i, eta_t, beyond) = if hit.sheet {
+            // An open tube or cone has no inside: the ray enters and leaves it at once.
+            let eta = ior(media.innermost());
+            (eta, eta, media)
+        } else if hit.inside {
             let beyond = media.left(material);
             let eta_i = if media.contains(material) {
                 ior(media.innermost())

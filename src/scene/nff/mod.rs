@@ -412,10 +412,12 @@ impl<'t> Reader<'t> {
                 };
                 let mut o = ObjectFile::of(self.material.clone());
                 if base_radius == top_radius {
+                    // NFF's cylinders and cones are open surfaces.
                     o.cylinder = Some(CylinderFile {
                         base,
                         top,
                         radius: base_radius,
+                        capped: false,
                     });
                 } else {
                     o.cone = Some(ConeFile {
@@ -423,6 +425,7 @@ impl<'t> Reader<'t> {
                         base_radius,
                         top,
                         top_radius,
+                        capped: false,
                     });
                 }
                 shapes.push((o, [0, 1, 2]));

@@ -1,8 +1,9 @@
 //! The cylinder and cone stages (`--stage cylinder`, `--stage cone`): the ray substituted
-//! into the tube's equation, the quadratic's coefficients, its roots, and which roots lie
-//! between the open ends. The same steps as the sphere's (slides 15-16); the closest hit
+//! into the tube's equation, the quadratic's coefficients, its roots, which roots lie
+//! between the ends, and on a capped shape the crossings of its end discs. The same steps as the sphere's (slides 15-16); the closest hit
 //! and its normal are in [`super::hit`].
 
+use crate::geometry::axial::Outline;
 use crate::geometry::cone::{cone_quadratic, Cone};
 use crate::geometry::cylinder::{cylinder_quadratic, Cylinder};
 use crate::geometry::Shape;
@@ -16,15 +17,15 @@ use super::walk::{At, Walker};
 use super::Stage;
 
 /// The roots of `A t² + B t + C = 0` as the lecture solves them, each checked against the
-/// ends (`z(t)` between 0 and `h`), and the verdict and note; `traced` is the tracer's `t`.
+/// ends (`z(t)` between 0 and `h`); the first in front of the ray that is between them, or
+/// why there is none (`Err`: no real root, or the ray parallel to the surface).
 fn roots_between_ends(
     calcs: &mut Vec<Calc>,
     f: &'static Formula,
     (a, b, c): (f64, f64, f64),
     z: impl Fn(f64) -> f64,
     height: f64,
-    traced: Option<f64>,
-) -> (String, Option<String>) {
+) -> Result<Option<f64>, &'static str> {
     let disc = b * b - 4.0 * a * c;
     calcs.push(calc(
         f,
@@ -38,14 +39,11 @@ fn roots_between_ends(
         num(disc),
         vec![disc],
     ));
-    let robust = |t: f64| format!("the tracer's robust test hits at t = {}", num(t));
-    if a == 0.0 || disc < 0.0 {
-        let verdict = if a == 0.0 {
-            "A = 0: the ray runs parallel to the surface: no hit"
-        } else {
-            "B² − 4AC < 0: the ray's line misses the surface"
-        };
-        return (verdict.to_string(), traced.map(robust));
+    if a == 0.0 {
+        return Err("A = 0: the ray runs parallel to the surface: no hit");
+    }
+    if disc < 0.0 {
+        return Err("B² − 4AC < 0: the ray's line misses the surface");
     }
     let root = disc.sqrt();
     let (t0, t1) = ((-b - root) / (2.0 * a), (-b + root) / (2.0 * a));
@@ -62,7 +60,7 @@ fn roots_between_ends(
         let zt = z(t);
         let between = (0.0..=height).contains(&zt);
         let verdict = if !between {
-            "beyond an open end: not on the surface"
+            "beyond an end: not on the wall"
         } else if t <= 0.0 {
             "between the ends, but behind the ray's origin"
         } else {
@@ -79,20 +77,141 @@ fn roots_between_ends(
             kept = Some(t);
         }
     }
-    let verdict = match (kept, traced) {
-        (_, Some(t)) => format!("hit at t = {}", num(t)),
-        (Some(_), None) => "the root is too close to the ray's origin to count: no hit".into(),
-        (None, None) => "no root between the ends in front of the ray: no hit".into(),
+    Ok(kept)
+}
+
+/// A capped shape's end discs, crossed where the plane formula puts them (the ray from its
+/// own origin `e` along `d`, in the shape's frame): a calculation for each disc, and the
+/// nearest crossing in front of the ray.
+fn cap_calcs(calcs: &mut Vec<Calc>, outline: &Outline, e: Vec3, d: Vec3) -> Option<f64> {
+    let f = formula("axial.cap");
+    let mut nearest: Option<f64> = None;
+    for (name, z, radius) in [
+        ("base", 0.0, outline.rb),
+        ("top", outline.height, outline.rt),
+    ] {
+        if radius <= 0.0 {
+            continue;
+        }
+        if d.z == 0.0 {
+            calcs.push(calc(
+                f,
+                f.line("t = "),
+                format!("{name} disc at z = {}: dz = 0", num(z)),
+                "the ray runs parallel to the disc".to_string(),
+                Vec::new(),
+            ));
+            continue;
+        }
+        let t = (z - e.z) / d.z;
+        let (x, y) = (e.x + t * d.x, e.y + t * d.y);
+        let inside = x * x + y * y <= radius * radius;
+        calcs.push(calc(
+            f,
+            f.line("t = "),
+            format!(
+                "{name} disc: ({} − {}) / {};  ρ² = {} against r² = {}",
+                num(z),
+                signed_term(e.z),
+                signed_term(d.z),
+                num(x * x + y * y),
+                num(radius * radius)
+            ),
+            format!(
+                "t = {}: {}",
+                num(t),
+                match (inside, t > 0.0) {
+                    (true, true) => "on the disc",
+                    (true, false) => "on the disc, but behind the ray's origin",
+                    (false, _) => "outside the disc",
+                }
+            ),
+            vec![t],
+        ));
+        if inside && t > 0.0 && nearest.is_none_or(|n| t < n) {
+            nearest = Some(t);
+        }
+    }
+    nearest
+}
+
+/// The verdict and the note of a cylinder's or cone's test: what the lecture's formulas
+/// keep (`kept`, or why nothing), against the tracer's robust `t` (`traced`); when the
+/// formulas keep a root the tracer does not, the tracer's own reason (`why_not`).
+fn axial_verdict(
+    kept: Result<Option<f64>, &'static str>,
+    traced: Option<f64>,
+    why_not: impl FnOnce() -> String,
+) -> (String, Option<String>) {
+    let robust = |t: f64| format!("the tracer's robust test hits at t = {}", num(t));
+    match (kept, traced) {
+        (Err(why), traced) => (why.to_string(), traced.map(robust)),
+        (Ok(kept), Some(t)) => {
+            let note = match kept {
+                Some(lecture) if lecture != t => Some(format!(
+                    "the tracer's stable roots give t = {t:.12}, {:.1e} from the formula above",
+                    t - lecture
+                )),
+                Some(_) => None,
+                None => Some(robust(t)),
+            };
+            (format!("hit at t = {}", num(t)), note)
+        }
+        (Ok(Some(_)), None) => (format!("no hit: {}", why_not()), None),
+        (Ok(None), None) => (
+            "no root between the ends in front of the ray: no hit".to_string(),
+            None,
+        ),
+    }
+}
+
+/// Why the tracer's robust test finds no hit where the lecture's formulas keep a root: the
+/// bounding sphere it tests first, its discriminant from the ray's point nearest the surface,
+/// its roots beyond the ends, or a root too close to the ray's origin to tell from 0.
+fn robust_miss(shape: &Shape, ray: &Ray) -> String {
+    let (misses, solved, t_min, outline) = match shape {
+        Shape::Cylinder(c) => (
+            c.sphere.misses(ray, c.frame.base, c.top(), c.radius),
+            crate::geometry::cylinder::solve_cylinder(ray, c),
+            crate::geometry::cylinder::cylinder_t_min(ray, c),
+            c.outline(),
+        ),
+        Shape::Cone(c) => (
+            c.sphere.misses(ray, c.frame.base, c.top(), c.base_radius),
+            crate::geometry::cone::solve_cone(ray, c),
+            crate::geometry::cone::cone_t_min(ray, c),
+            c.outline(),
+        ),
+        _ => return "the tracer's test finds no hit".to_string(),
     };
-    let note = match (kept, traced) {
-        (Some(lecture), Some(t)) if lecture != t => Some(format!(
-            "the tracer's stable roots give t = {t:.12}, {:.1e} from the formula above",
-            t - lecture
-        )),
-        (None, Some(t)) => Some(robust(t)),
-        _ => None,
-    };
-    (verdict, note)
+    if misses {
+        return "the tracer's line passes outside the sphere around the shape (its first test), \
+                so the root above is the rounding of the formula from the ray's origin"
+            .to_string();
+    }
+    let mut roots = Vec::new();
+    crate::geometry::axial::emit(&solved, &outline, |t| roots.push(t));
+    if solved.roots.is_none() && roots.is_empty() {
+        return format!(
+            "from the ray's point nearest the surface (t = {}), the tracer's discriminant \
+             b² − AC = {} < 0: the line misses, and the root above is the rounding of the \
+             formula from the ray's origin",
+            num(solved.t0),
+            num(solved.discriminant)
+        );
+    }
+    match roots.iter().copied().filter(|&t| t > 0.0).reduce(f64::min) {
+        Some(t) if t <= t_min => format!(
+            "the tracer's root t = {} is within t_min = {} of the ray's origin, too close to \
+             tell from 0 (a ray that starts on the surface)",
+            num(t),
+            num(t_min)
+        ),
+        Some(t) => format!("the tracer's root t = {} is not taken", num(t)),
+        None => "the tracer's roots, from the ray's point nearest the surface, lie beyond the \
+                 ends or behind the ray"
+            .to_string(),
+    }
 }
 
 impl Walker<'_> {
@@ -155,8 +274,17 @@ impl Walker<'_> {
         ];
         let z = |t: f64| (ray.at(t) - cylinder.frame.base).dot(axis);
         let froots = formula("cylinder.roots");
-        let (verdict, note) =
-            roots_between_ends(&mut calcs, froots, (a, b, c), z, cylinder.height, traced);
+        let mut kept = roots_between_ends(&mut calcs, froots, (a, b, c), z, cylinder.height);
+        if cylinder.capped {
+            let (e, d) = (
+                cylinder.frame.to_local(ray.origin),
+                cylinder.frame.direction_to_local(ray.direction),
+            );
+            let cap = cap_calcs(&mut calcs, &cylinder.outline(), e, d);
+            kept = Ok(nearer(kept.unwrap_or(None), cap));
+        }
+        let shape = Shape::Cylinder(*cylinder);
+        let (verdict, note) = axial_verdict(kept, traced, || robust_miss(&shape, ray));
         let step = self.push(
             at,
             Stage::Cylinder,
@@ -185,8 +313,13 @@ impl Walker<'_> {
         let mut calcs = cone_calcs(cone, e, d, (a, b, c));
         let z = |t: f64| e.z + t * d.z;
         let froots = formula("cone.roots");
-        let (verdict, note) =
-            roots_between_ends(&mut calcs, froots, (a, b, c), z, cone.height, traced);
+        let mut kept = roots_between_ends(&mut calcs, froots, (a, b, c), z, cone.height);
+        if cone.capped {
+            let cap = cap_calcs(&mut calcs, &cone.outline(), e, d);
+            kept = Ok(nearer(kept.unwrap_or(None), cap));
+        }
+        let shape = Shape::Cone(*cone);
+        let (verdict, note) = axial_verdict(kept, traced, || robust_miss(&shape, ray));
         let step = self.push(
             at,
             Stage::Cone,
@@ -196,6 +329,14 @@ impl Walker<'_> {
         );
         step.verdict = Some(verdict);
         step.note = note;
+    }
+}
+
+/// The nearer of two crossings in front of the ray.
+fn nearer(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
     }
 }
 

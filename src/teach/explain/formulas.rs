@@ -250,6 +250,15 @@ pub const CATALOGUE: &[Formula] = &[
         function: "src/geometry/cone.rs: cone_normal",
     },
     Formula {
+        id: "axial.cap",
+        name: "a capped cylinder's or cone's end disc, crossed in its plane",
+        text: "t = (z_cap − ez) / dz\n(ex + t dx)² + (ey + t dy)² ≤ r_cap²",
+        tex: r"t = \frac{z_{cap} - e_z}{d_z},\quad (e_x + t d_x)^2 + (e_y + t d_y)^2 \le r_{cap}^2",
+        source: Source::Addition("the plane of an end disc, as slide 18 for the polygon's plane"),
+        lesson: "02-ray-sphere-intersection.md",
+        function: "src/geometry/axial.rs: cap_roots",
+    },
+    Formula {
         id: "polygon.edge_test",
         name: "the polygon's edge test: inside when on the inner side of every edge",
         text: "(pt − pi) · qi ≥ 0",

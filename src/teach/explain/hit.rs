@@ -54,16 +54,16 @@ impl Walker<'_> {
         }
     }
 
-    /// The stage of the closest hit's step: the hit object's; for a miss, the sphere stage
-    /// if the scene has a sphere, else the polygon stage.
+    /// The stage of the closest hit's step: the hit object's; for a miss, the first of the
+    /// sphere, polygon, cylinder and cone stages that the scene's objects are in (the
+    /// polygon stage for a scene without objects).
     fn closest_hit_stage(&self, hit: Option<&HitNode>) -> Stage {
-        let any_sphere =
-            (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == Stage::Sphere);
-        let miss_stage = if any_sphere {
-            Stage::Sphere
-        } else {
-            Stage::Polygon
-        };
+        let has =
+            |stage: Stage| (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == stage);
+        let miss_stage = [Stage::Sphere, Stage::Polygon, Stage::Cylinder, Stage::Cone]
+            .into_iter()
+            .find(|&stage| has(stage))
+            .unwrap_or(Stage::Polygon);
         hit.map_or(miss_stage, |h| self.shape_stage(h.object_index))
     }
 
@@ -89,6 +89,10 @@ impl Walker<'_> {
         let outward = if h.inside { -h.normal } else { h.normal };
         let shape = &self.scene.objects[h.object_index].shape;
         calcs.extend(normal_calcs(shape, h.point, outward));
+        let fallback = match shape {
+            Shape::Triangle(t) => super::triangle::flat_fallback(t, h.point, d, h.normal),
+            _ => None,
+        };
         if h.inside {
             let f = formula("hit.facing");
             calcs.push(calc(
@@ -111,7 +115,10 @@ impl Walker<'_> {
         } else {
             "hit from outside the object".to_string()
         });
-        step.note = note;
+        step.note = match (note, fallback) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        };
     }
 
     pub(super) fn shape_stage(&self, object: usize) -> Stage {

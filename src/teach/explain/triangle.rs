@@ -68,3 +68,37 @@ pub(super) fn triangle_normal_calcs(triangle: &Triangle, p: Vec3) -> Vec<Calc> {
     }
     calcs
 }
+
+/// When a smooth triangle is shaded with its flat normal instead of the interpolated one,
+/// why: the interpolated normal at `p`, turned to the ray's side, still faces away from the
+/// ray `d` (its vertex normals bend it past the surface), so the tracer uses the geometric
+/// normal; `None` when the interpolated normal `shading` (the tree's) was used.
+///
+/// ```text
+/// ns · d ≥ 0 with ns turned to face the ray:  n = the flat normal, facing the ray
+/// ```
+pub(super) fn flat_fallback(
+    triangle: &Triangle,
+    p: Vec3,
+    d: Vec3,
+    shading: Vec3,
+) -> Option<String> {
+    triangle.normals.as_ref()?;
+    let ns = smooth_normal(triangle, triangle.barycentric(p));
+    let inside = triangle.normal.dot(d) > 0.0;
+    let (flat, turned) = if inside {
+        (-triangle.normal, -ns)
+    } else {
+        (triangle.normal, ns)
+    };
+    let used_flat = (shading - flat).length() < 1e-12 && (turned - flat).length() > 1e-12;
+    used_flat.then(|| {
+        format!(
+            "the interpolated normal {} does not face the ray (ns · d ≥ 0 once turned to the ray's \
+             side): shading uses the flat normal {} instead (addition: the vertex normals bend \
+             the surface past the ray here)",
+            vec3(turned),
+            vec3(flat)
+        )
+    })
+}
