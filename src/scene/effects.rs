@@ -202,12 +202,18 @@ pub fn parse_effects(text: &str) -> std::result::Result<Effects, String> {
     text.split(',')
         .map(|name| {
             let name = name.trim();
+            let expected = "expected shadows, reflection, refraction, textures or none";
+            if name == "none" {
+                return Err(format!(
+                    "\"none\" cannot be listed with other effects (\"{text}\"); \
+                     give --effects none alone for no effect, or list only the effects wanted"
+                ));
+            }
             Effect::ALL
                 .into_iter()
                 .find(|e| e.name() == name)
                 .ok_or_else(|| {
                     let names = Effect::ALL.map(Effect::name);
-                    let expected = "expected shadows, reflection, refraction, textures or none";
                     match crate::ground::error::closest(name, names.into_iter().chain(["none"])) {
                         Some(best) => {
                             format!(
@@ -227,6 +233,22 @@ mod tests {
 
     fn reason(_: Effect) -> &'static str {
         "unused"
+    }
+
+    #[test]
+    fn none_with_other_effects_says_what_is_wrong() {
+        let message = parse_effects("none,shadows").unwrap_err();
+        assert!(
+            message.contains("\"none\" cannot be listed with other effects"),
+            "{message}"
+        );
+        assert!(!message.contains("did you mean \"none\""), "{message}");
+        let message = parse_effects("shadows, none").unwrap_err();
+        assert!(message.contains("cannot be listed"), "{message}");
+        assert_eq!(parse_effects(" none ").unwrap(), Effects::NONE);
+        assert!(parse_effects("shadow")
+            .unwrap_err()
+            .contains("did you mean \"shadows\""));
     }
 
     #[test]
