@@ -302,7 +302,7 @@ fn a_fifo_or_a_device_as_texture_is_an_error_not_a_hang() {
         let stderr = text(&out.stderr);
         assert!(
             stderr
-                .contains("it is not a regular file (a pipe or a device); a texture is a PNG file"),
+                .contains("it is not a regular file (a pipe or a device); a texture is a picture file (PNG or JPEG)"),
             "{stderr}"
         );
         // An absolute path is not said to be relative to the scene's folder.
@@ -399,7 +399,7 @@ fn the_readme_limits_table_is_the_programs() {
     use whitted::scene;
     let rows = readme_limits();
     // Each flag's default, from the program's constants.
-    let flags: [(&str, u64); 9] = [
+    let flags: [(&str, u64); 10] = [
         ("--max-pixels", scene::MAX_PIXELS),
         ("--max-scene-bytes", scene::MAX_SCENE_BYTES),
         ("--max-texture-pixels", scene::MAX_TEXTURE_PIXELS),
@@ -412,6 +412,7 @@ fn the_readme_limits_table_is_the_programs() {
             whitted::tracer::budget::DEFAULT_MAX_TREE_NODES,
         ),
         ("--max-tree-rays", whitted::serve::DEFAULT_TREE_MAX_RAYS),
+        ("--max-input-bytes", whitted::cli::MAX_INPUT_BYTES),
     ];
     let fixed: [(&str, u64); 4] = [
         ("`max_depth`", u64::from(scene::MAX_DEPTH_LIMIT)),
@@ -447,7 +448,7 @@ fn the_readme_limits_table_is_the_programs() {
     // Every limit option of every command is in the table, and accepted by it.
     let mut seen = std::collections::BTreeSet::new();
     for command in [
-        "render", "trace", "explain", "stages", "cost", "convert", "serve",
+        "render", "trace", "explain", "stages", "cost", "convert", "serve", "diff",
     ] {
         let help = text(&whitted(&[command, "--help"]).stdout);
         for word in help.split_whitespace() {
@@ -462,4 +463,159 @@ fn the_readme_limits_table_is_the_programs() {
     // --max-depth sets the termination depth (under the fixed `max_depth` limit).
     seen.remove("--max-depth");
     assert_eq!(seen, listed);
+}
+
+#[test]
+fn diff_images_checks_a_pictures_size_before_decoding_it() {
+    let dir = scratch("diff-huge");
+    // 68 bytes whose header claims 100000×100000 pixels.
+    let huge = dir.join("huge.png");
+    std::fs::write(&huge, png_header_only(100_000, 100_000)).unwrap();
+    let grid = root().join("scenes/textures/uv-grid.png");
+    let heat = dir.join("heat.png");
+    let out = whitted_within(
+        root(),
+        &[
+            "diff",
+            "--images",
+            huge.to_str().unwrap(),
+            grid.to_str().unwrap(),
+            "--heat",
+            heat.to_str().unwrap(),
+        ],
+        Duration::from_secs(20),
+    );
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("100000×100000 = 10000000000 pixels, more than the limit of 16777216")
+            && stderr.contains("--max-pixels"),
+        "{stderr}"
+    );
+    assert!(!heat.exists());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn diff_heat_never_overwrites_a_picture_it_compares() {
+    let dir = scratch("diff-heat");
+    let grid = root().join("scenes/textures/uv-grid.png");
+    let a = dir.join("a.png");
+    let b = dir.join("diff-heat.png");
+    std::fs::copy(&grid, &a).unwrap();
+    std::fs::copy(&grid, &b).unwrap();
+    std::os::unix::fs::symlink(&a, dir.join("link.png")).unwrap();
+    let before = std::fs::read(&a).unwrap();
+    // The same path, a link to it, another spelling of it, and the default `diff-heat.png`
+    // when B has that name in the current folder.
+    for heat in [
+        Some("a.png"),
+        Some("link.png"),
+        Some("./../{dir}/a.png"),
+        None,
+    ] {
+        let mut args = vec!["diff", "--images", "a.png", "diff-heat.png"];
+        let spelt;
+        if let Some(h) = heat {
+            spelt = h.replace("{dir}", &dir.file_name().unwrap().to_string_lossy());
+            args.extend(["--heat", spelt.as_str()]);
+        }
+        let out = whitted_within(&dir, &args, Duration::from_secs(20));
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{heat:?}: {stderr}");
+        assert!(
+            stderr.contains("is the file being read"),
+            "{heat:?}: {stderr}"
+        );
+        assert_eq!(std::fs::read(&a).unwrap(), before, "{heat:?}");
+        assert_eq!(std::fs::read(&b).unwrap(), before, "{heat:?}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn standard_output_is_written_to_a_pipe_and_a_failed_write_exits_1() {
+    use std::process::Stdio;
+    // `> /dev/full`: the write fails, and so does the command.
+    for args in [
+        vec!["trace", "scenes/lessons/02-sphere.json", "--pixel", "40,30"],
+        vec![
+            "explain",
+            "scenes/lessons/02-sphere.json",
+            "--pixel",
+            "40,30",
+        ],
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_whitted"))
+            .args(&args)
+            .current_dir(root())
+            .stdout(full)
+            .output()
+            .unwrap();
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains("cannot write standard output"), "{stderr}");
+    }
+    // `-o /dev/stdout` into a pipe: the PNG comes through the pipe.
+    let out = Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args([
+            "render",
+            "scenes/lessons/02-sphere.json",
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "-o",
+            "/dev/stdout",
+        ])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let picture = image::load_from_memory(&out.stdout).expect("a PNG on the pipe");
+    assert_eq!((picture.width(), picture.height()), (8, 6));
+}
+
+#[test]
+fn a_jpeg_texture_loads_within_the_same_limit() {
+    let dir = scratch("jpeg");
+    let grid = image::open(root().join("scenes/textures/uv-grid.png")).unwrap();
+    let jpeg = dir.join("grid.jpg");
+    grid.to_rgb8().save(&jpeg).unwrap();
+    let scene = scene_with_texture(&dir, "grid.jpg");
+    let (w, h) = (grid.width(), grid.height());
+    let texels = 2 * u64::from(w) * u64::from(h);
+    let png = dir.join("x.png");
+    for (limit, ok) in [(texels, true), (texels - 1, false)] {
+        let limit = limit.to_string();
+        let out = whitted(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--max-texture-pixels",
+            &limit,
+            "-o",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.success(), ok, "{limit}: {}", text(&out.stderr));
+    }
+    // The picture's texels are the JPEG's (within its lossy coding), not a fallback colour.
+    let loaded = whitted::scene::load(&scene).unwrap();
+    let used = loaded.materials.iter().find_map(|m| match &m.texture {
+        Some(whitted::scene::texture::Texture::Image(t)) => Some(t.clone()),
+        _ => None,
+    });
+    let texture = used.expect("an image texture");
+    assert_eq!((texture.width, texture.height), (w, h));
+    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -78,7 +78,7 @@ pub fn run(args: &AccelArgs) -> Result<()> {
         scenes.push((path.display().to_string(), scene));
     }
     let comparison = compare(&scenes, &args.accel, args.runs, args.threads)?;
-    crate::output::print_stdout(&table(&comparison));
+    crate::output::write_stdout(&table(&comparison))?;
     if let Some(path) = &args.svg {
         output::atomic::write_atomic(path, plot_svg(&comparison, !args.no_time)?.as_bytes())?;
     }

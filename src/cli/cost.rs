@@ -75,7 +75,7 @@ pub fn run(args: &CostArgs) -> Result<()> {
     };
     let run = cost::run_cost(&scene, base, adaptive, &load, options)?;
     cost::write_outputs(&args.out, &run)?;
-    crate::output::print_stdout(&cost::table_text(&run.report));
+    crate::output::write_stdout(&cost::table_text(&run.report))?;
     // In the current folder, the files' own names; elsewhere, with the folder.
     let at = |file: &str| {
         if args.out == std::path::Path::new(".") {

@@ -133,16 +133,16 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 None => repository(new.path.as_deref())?,
             };
             let said = new_project(&new.folder, new.assignment, &dependency, new.force)?;
-            crate::output::print_stdout(&said);
+            crate::output::write_stdout(&said)?;
         }
         CourseworkCommand::Answers(answers) => {
             let filled = answered(&answers.file)?;
             match &answers.output {
                 Some(path) => output::atomic::write_atomic(path, filled.as_bytes())?,
-                None => crate::output::print_stdout(&filled),
+                None => crate::output::write_stdout(&filled)?,
             }
         }
-        CourseworkCommand::Cases(cases) => crate::output::print_stdout(builtin(cases.assignment)),
+        CourseworkCommand::Cases(cases) => crate::output::write_stdout(builtin(cases.assignment))?,
         CourseworkCommand::Grade(grade) => {
             if grade.results.is_some() && grade.submissions.len() != 1 {
                 return Err(Error::Usage("--results takes one submission".into()));
@@ -155,7 +155,7 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 &dependency,
                 &grade.out,
             )?;
-            crate::output::print_stdout(&class.table());
+            crate::output::write_stdout(&class.table())?;
             if let Some(path) = &grade.results {
                 class.write_results(path)?;
             }

@@ -38,9 +38,33 @@ pub struct DiffArgs {
     /// Repeatable.
     #[arg(long = "tolerance", value_parser = parse_tolerance)]
     pub tolerances: Vec<(Option<Quantity>, f64)>,
-    /// With --images: where to write the heat map of A's difference from B.
+    /// With --images: where to write the heat map of A's difference from B (never one of
+    /// the two pictures).
     #[arg(long, default_value = "diff-heat.png")]
     pub heat: PathBuf,
+    /// The largest file read, A or B, in bytes (default 67108864 = 64 MiB), checked from
+    /// its size before it is read.
+    #[arg(long, default_value_t = MAX_INPUT_BYTES, value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_input_bytes: u64,
+    /// With --images: the largest picture, in pixels (default 4096×4096 = 16777216),
+    /// checked from the PNG's header before it is decoded.
+    #[arg(long, default_value_t = crate::scene::MAX_PIXELS,
+          value_parser = clap::value_parser!(u64).range(1..=crate::scene::MAX_PIXELS_LIMIT))]
+    pub max_pixels: u64,
+}
+
+/// The default limit on the size of a file `whitted diff` reads (`--max-input-bytes`): 64 MiB,
+/// the trees of many pixels or a large picture, checked from the file's size before it is
+/// read.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// The bytes of an input file, at most `limit` of them (see [`crate::scene::read_limited`]).
+///
+/// # Errors
+/// [`Error::Usage`] naming the file and why.
+pub(super) fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>> {
+    crate::scene::read_limited(path, limit, what, "--max-input-bytes")
+        .map_err(|e| Error::Usage(format!("cannot read {}: {e}", path.display())))
 }
 
 fn parse_tolerance(text: &str) -> std::result::Result<(Option<Quantity>, f64), String> {
@@ -69,11 +93,10 @@ fn parse_tolerance(text: &str) -> std::result::Result<(Option<Quantity>, f64), S
     }
 }
 
-/// The trees of a file: one tree, or an array of them.
-fn read_trees(path: &Path) -> Result<Vec<PixelTree>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Usage(format!("cannot read {}: {e}", path.display())))?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+/// The trees of a file: one tree, or an array of them; at most `limit` bytes.
+fn read_trees(path: &Path, limit: u64) -> Result<Vec<PixelTree>> {
+    let bytes = read_input(path, limit, "a tree file")?;
+    let value: serde_json::Value = serde_json::from_slice(&bytes).map_err(|e| {
         Error::Usage(format!(
             "{}:{}:{}: not JSON: {e}",
             path.display(),
@@ -94,9 +117,21 @@ fn read_trees(path: &Path) -> Result<Vec<PixelTree>> {
     })
 }
 
-/// A PNG as linear colours, `byte / 255` per channel.
-fn read_png(path: &Path) -> Result<Image> {
-    let (width, height, rgb) = crate::scene::image::decode_png(path)
+/// A PNG as linear colours, `byte / 255` per channel: a file of at most `max_bytes`, a
+/// picture of at most `max_pixels` (checked from its header before anything is decoded).
+fn read_png(path: &Path, max_bytes: u64, max_pixels: u64) -> Result<Image> {
+    let bytes = read_input(path, max_bytes, "a picture")?;
+    let within = |width: u32, height: u32| {
+        let pixels = u64::from(width) * u64::from(height);
+        if pixels > max_pixels {
+            return Err(format!(
+                "its header says {width}×{height} = {pixels} pixels, more than the limit of \
+                 {max_pixels}; pass --max-pixels {pixels} to compare it"
+            ));
+        }
+        Ok(())
+    };
+    let (width, height, rgb) = crate::scene::image::decode_png_bytes_within(&bytes, within)
         .map_err(|e| Error::Usage(format!("cannot read {} as a PNG: {e}", path.display())))?;
     Ok(Image {
         width,
@@ -125,7 +160,8 @@ pub fn run(args: &DiffArgs) -> Result<()> {
             None => Tolerances::uniform(k),
         };
     }
-    let (a, b) = (read_trees(&args.a)?, read_trees(&args.b)?);
+    let limit = args.max_input_bytes;
+    let (a, b) = (read_trees(&args.a, limit)?, read_trees(&args.b, limit)?);
     if a.len() != b.len() {
         return Err(Error::Usage(format!(
             "{} has {} tree(s) and {} has {}: give files of the same pixels",
@@ -153,9 +189,9 @@ pub fn run(args: &DiffArgs) -> Result<()> {
             .map(|d| format!("pixel ({}, {}): {}", d.pixel[0], d.pixel[1], to_text(d)))
             .collect(),
     };
-    crate::output::print_stdout(&text);
+    crate::output::write_stdout(&text)?;
     if args.format == Format::Json {
-        crate::output::print_stdout("\n");
+        crate::output::write_stdout("\n")?;
     }
     if diffs.iter().all(TreeDiff::is_same) {
         Ok(())
@@ -166,8 +202,15 @@ pub fn run(args: &DiffArgs) -> Result<()> {
 
 fn run_images(args: &DiffArgs) -> Result<()> {
     super::check_png(&args.heat, "--heat")?;
+    for input in [&args.a, &args.b] {
+        super::check_not_the_input(&args.heat, input)?;
+    }
     output::atomic::check_writable(&args.heat)?;
-    let (a, b) = (read_png(&args.a)?, read_png(&args.b)?);
+    let (bytes, pixels) = (args.max_input_bytes, args.max_pixels);
+    let (a, b) = (
+        read_png(&args.a, bytes, pixels)?,
+        read_png(&args.b, bytes, pixels)?,
+    );
     let (found, heat) = diff_images(&a, &b)?;
     let error = &found.error;
     let text = match args.format {
@@ -190,7 +233,7 @@ fn run_images(args: &DiffArgs) -> Result<()> {
         ),
     };
     output::png::write_png(&heat, &args.heat, false)?;
-    crate::output::print_stdout(&text);
+    crate::output::write_stdout(&text)?;
     if found.is_same() {
         Ok(())
     } else {

@@ -80,6 +80,6 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     if args.format == Format::Text && explanation.steps.is_empty() {
         text.push_str("\n(nothing to explain: no step of the stages and rays asked for)\n");
     }
-    crate::output::print_stdout(&text);
+    crate::output::write_stdout(&text)?;
     Ok(())
 }

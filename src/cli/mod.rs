@@ -271,6 +271,8 @@ fn parse_threshold(text: &str) -> std::result::Result<f64, String> {
     }
 }
 
+pub use diff::MAX_INPUT_BYTES;
+
 /// The largest `--samples` N (an N × N grid of viewing rays per pixel).
 pub const MAX_SAMPLES: u32 = 16;
 

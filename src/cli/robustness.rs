@@ -24,6 +24,6 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     } else {
         Effort::FULL
     };
-    crate::output::print_stdout(&table(&run_all(effort)));
+    crate::output::write_stdout(&table(&run_all(effort)))?;
     Ok(())
 }

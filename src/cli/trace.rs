@@ -53,7 +53,7 @@ pub fn run(args: &TraceArgs) -> Result<()> {
     crate::tracer::budget::check_tree_sizes(&tracer, [args.pixel], args.max_tree_nodes)?;
     let trees = trace_pixels(&tracer, &[args.pixel]);
     let tree = &trees[0];
-    crate::output::print_stdout(&output::text::tree_text(tree));
+    crate::output::write_stdout(&output::text::tree_text(tree))?;
     let (x, y) = args.pixel;
     if let Some(path) = &args.json {
         output::atomic::write_atomic(path, output::json::to_pretty(tree)?.as_bytes())?;

@@ -57,17 +57,22 @@ pub fn check_writable(path: &Path) -> Result<()> {
 }
 
 /// Where the bytes for `path` really go: symbolic links followed to their final target
-/// (a relative link is relative to its own folder).
+/// (a relative link is relative to its own folder). A link that opens but whose target is
+/// no path (`/dev/stdout` into a pipe reads `pipe:[…]`) is where the chain stops.
 fn resolve(path: &Path) -> PathBuf {
     let mut current = path.to_path_buf();
     // A bound on the chain, as the operating system has one, in case links form a loop.
     for _ in 0..40 {
         let is_link = fs::symlink_metadata(&current).is_ok_and(|m| m.file_type().is_symlink());
-        match (is_link, fs::read_link(&current)) {
-            (true, Ok(target)) if target.is_absolute() => current = target,
-            (true, Ok(target)) => current = folder_of(&current).join(target),
+        let next = match (is_link, fs::read_link(&current)) {
+            (true, Ok(target)) if target.is_absolute() => target,
+            (true, Ok(target)) => folder_of(&current).join(target),
             _ => break,
+        };
+        if fs::symlink_metadata(&next).is_err() && fs::metadata(&current).is_ok() {
+            break;
         }
+        current = next;
     }
     current
 }

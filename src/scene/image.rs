@@ -1,13 +1,24 @@
 //! Reading an image texture (slide 21's "picture"), within limits: only a regular file is
 //! opened (a pipe or a device as a texture would block or never end), its decoded size is
 //! read from its header and checked against the texels the scene has left before any
-//! texel is decoded, and the decoder itself is held to that size. The PNG decoding itself
-//! ([`decode_png`]) serves every command that reads a picture.
+//! texel is decoded, and the decoder itself is held to that size. Textures are read with
+//! the `image` crate, in the formats [`TEXTURE_FORMATS`] names; the PNG decoding of the
+//! tracer's own pictures ([`decode_png`]) serves the commands that compare them.
 
 use std::path::Path;
 
 use crate::ground::math::Color;
+
 use crate::scene::texture::ImageTexture;
+
+/// The picture formats a texture may be in, as `scenes/README.md` lists them: what the
+/// `image` crate is built to read here (the `textures` feature, on by default).
+#[cfg(feature = "textures")]
+pub const TEXTURE_FORMATS: &[&str] = &["PNG", "JPEG"];
+
+/// The picture formats a texture may be in: without the `textures` feature, PNG only.
+#[cfg(not(feature = "textures"))]
+pub const TEXTURE_FORMATS: &[&str] = &["PNG"];
 
 /// Why an image texture was not loaded, in words for the scene's error at `path`.
 pub(super) type Refusal = String;
@@ -42,10 +53,13 @@ pub(super) fn load_image_texture(
         } else {
             "it is not a regular file (a pipe or a device)"
         };
-        return Err(cannot(format!("{what}; a texture is a PNG file")));
+        return Err(cannot(format!(
+            "{what}; a texture is a picture file ({})",
+            TEXTURE_FORMATS.join(" or ")
+        )));
     }
     let mut total = *used;
-    let (width, height, rgb) = decode_png_within(full, |width, height| {
+    let (width, height, rgb) = decode_texture_within(full, |width, height| {
         let texels = u64::from(width) * u64::from(height);
         total = used.saturating_add(texels);
         if total > limit {
@@ -76,6 +90,59 @@ pub(super) fn load_image_texture(
     })
 }
 
+/// Reads a picture file in one of the [`TEXTURE_FORMATS`] (found from its first bytes) as
+/// 8-bit RGB, as [`decode_png_within`] does: its header's width and height are handed to
+/// `accept` before anything is decoded, and the decoder is then held to that size (no wider,
+/// no higher, and no more memory than 12 bytes a pixel, at least 1 MiB).
+///
+/// # Errors
+/// What the file or the decoder reported, as text, or `accept`'s refusal.
+#[cfg(feature = "textures")]
+pub fn decode_texture_within(
+    path: &Path,
+    accept: impl FnOnce(u32, u32) -> std::result::Result<(), String>,
+) -> std::result::Result<(u32, u32, Vec<u8>), String> {
+    let open = || -> std::result::Result<_, String> {
+        let reader = image::ImageReader::open(path).map_err(|e| e.to_string())?;
+        let reader = reader.with_guessed_format().map_err(|e| e.to_string())?;
+        if reader.format().is_none() {
+            return Err(format!(
+                "it is not a picture in a format textures are read in ({})",
+                TEXTURE_FORMATS.join(", ")
+            ));
+        }
+        Ok(reader)
+    };
+    let (width, height) = open()?.into_dimensions().map_err(|e| e.to_string())?;
+    accept(width, height)?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(width);
+    limits.max_image_height = Some(height);
+    limits.max_alloc = Some(
+        (u64::from(width) * u64::from(height))
+            .saturating_mul(12)
+            .max(1 << 20),
+    );
+    let mut reader = open()?;
+    reader.limits(limits);
+    let picture = reader.decode().map_err(|e| e.to_string())?;
+    let rgb = picture.into_rgb8();
+    Ok((rgb.width(), rgb.height(), rgb.into_raw()))
+}
+
+/// Reads a PNG texture ([`decode_png_within`]): without the `textures` feature, the one
+/// format textures are read in.
+///
+/// # Errors
+/// As [`decode_png_within`].
+#[cfg(not(feature = "textures"))]
+pub fn decode_texture_within(
+    path: &Path,
+    accept: impl FnOnce(u32, u32) -> std::result::Result<(), String>,
+) -> std::result::Result<(u32, u32, Vec<u8>), String> {
+    decode_png_within(path, accept)
+}
+
 /// Reads a PNG file as 8-bit RGB: its width, height and bytes, row by row. Palettes,
 /// grey levels and 16-bit channels are converted; an alpha channel is dropped.
 ///
@@ -97,7 +164,25 @@ pub fn decode_png_within(
     accept: impl FnOnce(u32, u32) -> std::result::Result<(), String>,
 ) -> std::result::Result<(u32, u32, Vec<u8>), String> {
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
-    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decode_png_from(std::io::BufReader::new(file), accept)
+}
+
+/// [`decode_png_within`] for a PNG already read into memory.
+///
+/// # Errors
+/// As [`decode_png_within`].
+pub fn decode_png_bytes_within(
+    bytes: &[u8],
+    accept: impl FnOnce(u32, u32) -> std::result::Result<(), String>,
+) -> std::result::Result<(u32, u32, Vec<u8>), String> {
+    decode_png_from(std::io::Cursor::new(bytes), accept)
+}
+
+fn decode_png_from<R: std::io::BufRead + std::io::Seek>(
+    source: R,
+    accept: impl FnOnce(u32, u32) -> std::result::Result<(), String>,
+) -> std::result::Result<(u32, u32, Vec<u8>), String> {
+    let mut decoder = png::Decoder::new(source);
     let (width, height) = {
         let info = decoder.read_header_info().map_err(|e| e.to_string())?;
         (info.width, info.height)

@@ -77,11 +77,20 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
 /// size is checked before it is read, and no more than `limit + 1` bytes are read from
 /// anything else (a pipe, a device), so a huge or endless input costs no memory.
 fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    read_limited(path, limit, "a scene", "--max-scene-bytes")
+}
+
+/// [`read_bounded`] for any input: `what` names it (`"a scene"`) and `flag` is the option
+/// that raises its limit, both for the error.
+///
+/// # Errors
+/// The operating system's, or one that gives the size, the limit and the flag.
+pub fn read_limited(path: &Path, limit: u64, what: &str, flag: &str) -> std::io::Result<Vec<u8>> {
     use std::io::Read;
     let too_large = |size: String| {
         std::io::Error::other(format!(
-            "{size}, more than the limit of {limit} bytes for a scene; pass \
-             --max-scene-bytes to read a larger one"
+            "{size}, more than the limit of {limit} bytes for {what}; pass {flag} to read a \
+             larger one"
         ))
     };
     let file = std::fs::File::open(path)?;
