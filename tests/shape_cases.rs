@@ -177,8 +177,13 @@ fn a_concave_polygon_whose_edges_share_a_line_is_simple() {
     // An edge moved across another is still refused.
     let bowtie = [[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [1.0, -1.0], [0.0, 3.0]];
     let crossed: Vec<Vec3> = bowtie.iter().map(|&[x, y]| Vec3::new(x, y, 0.25)).collect();
-    let refused = Polygon::with_concave(crossed, None).unwrap_err().to_string();
-    assert!(refused.contains("crosses the edge from vertex"), "{refused}");
+    let refused = Polygon::with_concave(crossed, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        refused.contains("crosses the edge from vertex"),
+        "{refused}"
+    );
 }
 
 #[test]
