@@ -145,9 +145,10 @@ fn convert_writes_json_that_renders_the_same_picture() {
             serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
         let notes = written["notes"].as_array().unwrap();
         assert!(
-            notes
-                .iter()
-                .any(|n| n.as_str().unwrap().contains("√L/(2L)")),
+            notes.iter().any(|n| n
+                .as_str()
+                .unwrap()
+                .contains("as SPD's own POV-Ray export writes them")),
             "{notes:?}"
         );
         let mut pictures = Vec::new();

@@ -16,18 +16,24 @@ pub(super) fn is_numeral(text: &str) -> bool {
         .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'))
 }
 
-/// The intensity of each light and of the ambient light, SPD's suggestion for `L` lights
-/// (SPD's Readme.txt: "a relative intensity ... for each light and for the ambient
-/// component").
+/// The intensity of each of an NFF scene's `L` lights (times its colour, white when none is
+/// given): what SPD's own POV-Ray export writes for its lights, whose renders are the pictures
+/// to compare with (SPD 3.14, commit 5c860e2: `lscale = 1 / sqrt(NUM_LIGHTS)` for every format
+/// but NFF and RTrace, in `src/balls.c`, `src/gears.c` and the other generators, written by
+/// `lib_output_light` in `src/libpr1.c`).
 ///
 /// ```text
-/// I = √L / (2 L) = 1 / (2 √L)          (1/2 when there is no light)
+/// I = 1 / √L          (1 when there is no light)
 /// ```
 #[must_use]
 pub fn light_intensity(lights: usize) -> f64 {
-    let l = lights.max(1) as f64;
-    l.sqrt() / (2.0 * l)
+    1.0 / (lights.max(1) as f64).sqrt()
 }
+
+/// The ambient light of an NFF scene: none. NFF has no ambient term, and SPD's POV-Ray export
+/// gives the scenes' surfaces an ambient coefficient of 0 (the `ka` its generators pass to
+/// `lib_output_color`; only balls' floor has 0.2), so their shadows are black.
+pub const AMBIENT: f64 = 0.0;
 
 /// NFF's `angle`, measured between the centres of the first and last of `rows` pixel rows,
 /// as the full field of view from the top edge of the image to the bottom one.
@@ -65,9 +71,9 @@ pub(super) fn mapping_notes(
     vec![
         format!("read from the NFF file {name}; scenes/README.md explains each choice below"),
         format!(
-            "lights: NFF gives no intensity; each of the {lights} lights has its colour (white when none is given) times √L/(2L) = {i}, SPD's suggestion for L lights"
+            "lights: NFF gives no intensity; each of the {lights} lights has its colour (white when none is given) times 1/√L = {i}, as SPD's own POV-Ray export writes them"
         ),
-        format!("ambient: NFF has none; Ia = √L/(2L) = {i}, as SPD suggests"),
+        format!("ambient: NFF has none; Ia = {AMBIENT}, as in SPD's POV-Ray export (shadows are black, as in SPD's pictures)"),
         "materials: `f r g b Kd Ks Shine T ior` gives color [r, g, b], kd Kd, ks Ks (the mirror weight) and specular Ks (the highlight weight, as SPD uses Ks for both), shininess Shine, kt T, and ior only where T > 0 (1 otherwise)".to_string(),
         format!(
             "view: `angle {angle}` spans the centres of the first and last of {rows} pixel rows; fov_deg = 2·atan(tan(angle/2)·{rows}/({rows} − 1)) spans the image from edge to edge; `hither` is not used (nothing is clipped)"

@@ -44,7 +44,7 @@ pub const KEYWORDS: [&str; 8] = ["v", "b", "l", "f", "c", "s", "p", "pp"];
 pub const DEFAULT_MATERIAL: &str = "default";
 
 use lexer::{Lexer, Pos};
-pub use mapping::{edge_to_edge_fov, light_intensity, SPD_MAX_DEPTH};
+pub use mapping::{edge_to_edge_fov, light_intensity, AMBIENT, SPD_MAX_DEPTH};
 use mapping::{is_numeral, mapping_notes};
 use spots::{number, Record, Spots};
 
@@ -529,7 +529,7 @@ impl<'t> Reader<'t> {
             notes,
             camera,
             background: self.background,
-            ambient: [intensity; 3],
+            ambient: [AMBIENT; 3],
             max_depth: SPD_MAX_DEPTH,
             min_weight: 0.0,
             max_rays_per_pixel: super::DEFAULT_MAX_RAYS_PER_PIXEL,

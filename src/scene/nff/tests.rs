@@ -39,15 +39,16 @@ fn every_keyword_is_read() {
     );
     let s = scene(&text);
     assert_eq!(s.background, crate::ground::math::Vec3::new(0.1, 0.2, 0.3));
-    // Two lights: each at √2/4 of its colour, and the ambient light the same.
-    let i = 2f64.sqrt() / 4.0;
+    // Two lights, each at 1/√2 of its colour (white when none is given), and no ambient
+    // light: as SPD's POV-Ray export writes them.
+    let i = 1.0 / 2f64.sqrt();
     assert_eq!(s.lights.len(), 2);
     assert_eq!(s.lights[0].color, crate::ground::math::Vec3::splat(i));
     assert_eq!(
         s.lights[1].color,
         crate::ground::math::Vec3::new(0.5, 0.25, 1.0) * i
     );
-    assert_eq!(s.ambient, crate::ground::math::Vec3::splat(i));
+    assert_eq!(s.ambient, crate::ground::math::Vec3::ZERO);
     let kinds: Vec<&str> = s.objects.iter().map(|o| o.shape.kind()).collect();
     assert_eq!(
         kinds,
