@@ -160,7 +160,7 @@ pub fn intersect_cylinder_naive(
 /// Calls `root(t)` for each textbook root whose point lies between the cylinder's ends,
 /// nearer first.
 /// A capped cylinder's end discs are crossed where the textbook plane formula puts them
-/// ([`naive_cap_roots`]), and all the crossings are then given in order.
+/// ([`axial::cap_roots`]), and all the crossings are then given in order.
 pub fn cylinder_roots_naive(ray: &Ray, cylinder: &Cylinder, mut root: impl FnMut(f64)) {
     let mut found = Vec::new();
     let (a, b, c) = cylinder_quadratic(ray, cylinder);

@@ -80,7 +80,7 @@ fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     read_limited(path, limit, "a scene", "--max-scene-bytes")
 }
 
-/// [`read_bounded`] for any input: `what` names it (`"a scene"`) and `flag` is the option
+/// What [`read_text`] reads a scene with, for any input: `what` names it (`"a scene"`) and `flag` is the option
 /// that raises its limit, both for the error.
 ///
 /// # Errors
