@@ -198,3 +198,19 @@ fn explain_names_the_cone_stage_for_a_miss_in_a_scene_of_cones() {
     assert!(text.contains("[cone]"), "{text}");
     assert!(!text.contains("[polygon]"), "{text}");
 }
+
+#[test]
+fn explain_says_when_a_smooth_triangle_falls_back_to_its_flat_normal() {
+    // Vertex normals bent past the surface: seen from above the +y side, the interpolated
+    // normal (0, −0.995, 0.1) faces away from the ray, and shading takes the flat normal +z.
+    let triangle = r#"{"triangle": {"vertices": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]], "normals": [[0, -0.995, 0.1], [0, -0.995, 0.1], [0, -0.995, 0.1]]}, "material": "red"}"#;
+    let scene = same_picture::generated([0.0, 5.0, 2.4], [0.0, 0.0, 0.0], &[triangle.to_string()])
+        .with_size(1, 1);
+    let tracer = Tracer::new(&scene);
+    let tree = trace_pixels(&tracer, &[(0, 0)]).remove(0);
+    let hit = tree.samples[0].hit.as_ref().expect("the triangle");
+    assert!((hit.normal - Vec3::Z).length() < 1e-12, "{:?}", hit.normal);
+    let text = to_text(&explain(&tracer, &tree));
+    assert!(text.contains("does not face the ray"), "{text}");
+    assert!(text.contains("shading uses the flat normal"), "{text}");
+}
