@@ -141,10 +141,10 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             let filled = answered(&answers.file)?;
             match &answers.output {
                 Some(path) => output::atomic::write_atomic(path, filled.as_bytes())?,
-                None => crate::output::print_stdout(&filled),
+                None => crate::output::write_stdout(&filled)?,
             }
         }
-        CourseworkCommand::Cases(cases) => crate::output::print_stdout(builtin(cases.assignment)),
+        CourseworkCommand::Cases(cases) => crate::output::write_stdout(builtin(cases.assignment))?,
         CourseworkCommand::Grade(grade) => {
             if grade.results.is_some() && grade.submissions.len() != 1 {
                 return Err(Error::Usage("--results takes one submission".into()));
@@ -157,7 +157,7 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 &dependency,
                 &grade.out,
             )?;
-            crate::output::print_stdout(&class.table());
+            crate::output::write_stdout(&class.table())?;
             if let Some(path) = &grade.results {
                 class.write_results(path)?;
             }
