@@ -112,6 +112,10 @@ pub struct Tracer<'s> {
     built: Arc<OnceLock<(Accelerator, BuildInfo)>>,
 }
 
+/// A tracer's accelerator, shared by [`Tracer::with_shared_accel`].
+#[derive(Clone, Debug)]
+pub struct SharedAccel(Arc<OnceLock<(Accelerator, BuildInfo)>>, AccelChoice);
+
 impl<'s> Tracer<'s> {
     /// A tracer with robust kernels, one sample per pixel and the BVH.
     #[must_use]
@@ -148,6 +152,27 @@ impl<'s> Tracer<'s> {
             sampling: self.sampling,
             accel: self.accel,
             built: Arc::default(),
+        }
+    }
+
+    /// A handle on this tracer's accelerator (built or not yet), to give to
+    /// [`Tracer::with_shared_accel`].
+    #[must_use]
+    pub fn shared_accel(&self) -> SharedAccel {
+        SharedAccel(Arc::clone(&self.built), self.accel)
+    }
+
+    /// The same tracer using the accelerator of `shared`, built once for all: for a scene
+    /// with the same objects as the one `shared` came from (the same scene with other
+    /// limits or effects). A handle of another search is ignored.
+    #[must_use]
+    pub fn with_shared_accel(self, shared: &SharedAccel) -> Self {
+        if shared.1 != self.accel {
+            return self;
+        }
+        Self {
+            built: Arc::clone(&shared.0),
+            ..self
         }
     }
 
@@ -215,7 +240,52 @@ impl<'s> Tracer<'s> {
             kernels,
             accel,
             rays: 0,
+            last_blockers: &mut [],
         };
+        self.trace_pixel_in(&mut pass, x, y, recorder)
+    }
+
+    /// The colours of the pixels from the start of row `y0` on, `width` to a row, as many
+    /// as `colors` holds: what [`Tracer::trace_pixel`] gives each of them. For a recorder
+    /// that neither counts work nor names blockers (a plain render), the rows keep, for each
+    /// light, the last opaque object that blocked a shadow ray to it, and test it first:
+    /// neighbouring pixels' shadow rays mostly meet the same one.
+    pub fn trace_rows<R: Recorder>(
+        &self,
+        y0: u32,
+        width: u32,
+        colors: &mut [Color],
+        recorder: &mut R,
+    ) {
+        let accel = self.accelerator();
+        crate::with_kernels!(self.kernels, |k| {
+            let mut last_blockers = vec![pass::NO_BLOCKER; self.scene.lights.len()];
+            let mut pass = Pass {
+                scene: self.scene,
+                kernels: k,
+                accel,
+                rays: 0,
+                last_blockers: &mut last_blockers,
+            };
+            for (i, color) in colors.iter_mut().enumerate() {
+                let (x, y) = (
+                    (i % width as usize) as u32,
+                    y0 + (i / width as usize) as u32,
+                );
+                *color = self.trace_pixel_in(&mut pass, x, y, recorder);
+            }
+        });
+    }
+
+    /// One pixel traced with `pass`, which starts it with no rays spent.
+    fn trace_pixel_in<K: Stages, A: Accel, R: Recorder>(
+        &self,
+        pass: &mut Pass<'_, K, A>,
+        x: u32,
+        y: u32,
+        recorder: &mut R,
+    ) -> Color {
+        pass.rays = 0;
         let color = self
             .sampling
             .pixel_color(x, y, |sx, sy| pass.trace_viewing(sx, sy, recorder));

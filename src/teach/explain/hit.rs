@@ -39,10 +39,20 @@ impl Walker<'_> {
         self.closest_hit(at, stage, &ray, h);
     }
 
-    /// The test of `ray` with each object, in the stage of its shape.
+    /// The test of `ray` with each object, in the stage of its shape; with
+    /// `listed_misses`, the objects missed past that many are counted in one step.
     fn test_each_object(&mut self, at: &At<'_>, ray: &Ray) {
+        let (mut folded, mut listed, mut written) = (0usize, 0usize, 0usize);
         for object in &self.scene.objects {
             let traced = self.kernels.intersect(&object.shape, ray, f64::INFINITY);
+            if traced.is_none() {
+                if self.listed_misses.is_some_and(|most| listed >= most) {
+                    folded += 1;
+                    continue;
+                }
+                listed += 1;
+            }
+            written += 1;
             let name = &object.name;
             match &object.shape {
                 Shape::Sphere(s) => self.sphere_test(at, name, ray, s, traced.map(|h| h.t)),
@@ -52,18 +62,42 @@ impl Walker<'_> {
                 Shape::Triangle(t) => self.triangle_test(at, name, ray, t, traced.map(|h| h.t)),
             }
         }
+        if folded > 0 {
+            let stage = self.closest_hit_stage(None);
+            let noun = if written > 0 {
+                "other objects"
+            } else {
+                "objects"
+            };
+            let objects = if folded == 1 {
+                noun.trim_end_matches('s')
+            } else {
+                noun
+            };
+            let step = self.push(
+                at,
+                stage,
+                None,
+                format!("{folded} {objects} missed"),
+                Vec::new(),
+            );
+            step.verdict = Some(
+                "their tests are folded: the ray meets none of them (each test is listed on demand)"
+                    .to_string(),
+            );
+        }
     }
 
-    /// The stage of the closest hit's step: the hit object's; for a miss, the sphere stage
-    /// if the scene has a sphere, else the polygon stage.
+    /// The stage of the closest hit's step: the hit object's; for a miss, the first of the
+    /// sphere, polygon, cylinder and cone stages that the scene's objects are in (the
+    /// polygon stage for a scene without objects).
     fn closest_hit_stage(&self, hit: Option<&HitNode>) -> Stage {
-        let any_sphere =
-            (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == Stage::Sphere);
-        let miss_stage = if any_sphere {
-            Stage::Sphere
-        } else {
-            Stage::Polygon
-        };
+        let has =
+            |stage: Stage| (0..self.scene.objects.len()).any(|i| self.shape_stage(i) == stage);
+        let miss_stage = [Stage::Sphere, Stage::Polygon, Stage::Cylinder, Stage::Cone]
+            .into_iter()
+            .find(|&stage| has(stage))
+            .unwrap_or(Stage::Polygon);
         hit.map_or(miss_stage, |h| self.shape_stage(h.object_index))
     }
 
@@ -89,6 +123,10 @@ impl Walker<'_> {
         let outward = if h.inside { -h.normal } else { h.normal };
         let shape = &self.scene.objects[h.object_index].shape;
         calcs.extend(normal_calcs(shape, h.point, outward));
+        let fallback = match shape {
+            Shape::Triangle(t) => super::triangle::flat_fallback(t, h.point, d, h.normal),
+            _ => None,
+        };
         if h.inside {
             let f = formula("hit.facing");
             calcs.push(calc(
@@ -111,7 +149,10 @@ impl Walker<'_> {
         } else {
             "hit from outside the object".to_string()
         });
-        step.note = note;
+        step.note = match (note, fallback) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        };
     }
 
     pub(super) fn shape_stage(&self, object: usize) -> Stage {
