@@ -30,6 +30,8 @@ struct Waiter {
     session: String,
     endpoint: String,
     dropped: bool,
+    /// A permit was handed to this request when one came free; it counts as running.
+    granted: bool,
 }
 
 #[derive(Debug, Default)]
@@ -57,25 +59,44 @@ pub struct Permit<'g> {
 impl Drop for Permit<'_> {
     fn drop(&mut self) {
         let mut inner = self.gate.lock();
-        inner.total -= 1;
-        if let Some(n) = inner.running.get_mut(&self.session) {
-            *n -= 1;
-            if *n == 0 {
-                inner.running.remove(&self.session);
-            }
-        }
+        inner.release(&self.session);
+        inner.grant();
         self.gate.turn.notify_all();
     }
 }
 
 impl Inner {
     /// The waiter to go next: of the session with the fewest under way, the oldest.
-    fn next_up(&self) -> Option<u64> {
+    fn next_up(&self) -> Option<usize> {
         self.waiting
             .iter()
-            .filter(|w| !w.dropped)
-            .min_by_key(|w| (self.running.get(&w.session).copied().unwrap_or(0), w.seq))
-            .map(|w| w.seq)
+            .enumerate()
+            .filter(|(_, w)| !w.dropped && !w.granted)
+            .min_by_key(|(_, w)| (self.running.get(&w.session).copied().unwrap_or(0), w.seq))
+            .map(|(i, _)| i)
+    }
+
+    /// Hands the free permits to the waiters next up, at once, so that the order does not
+    /// depend on which waiting thread happens to wake first.
+    fn grant(&mut self) {
+        while self.total < PERMITS {
+            let Some(i) = self.next_up() else { return };
+            self.waiting[i].granted = true;
+            self.total += 1;
+            let session = self.waiting[i].session.clone();
+            *self.running.entry(session).or_insert(0) += 1;
+        }
+    }
+
+    /// A permit of `session` is given back.
+    fn release(&mut self, session: &str) {
+        self.total -= 1;
+        if let Some(n) = self.running.get_mut(session) {
+            *n -= 1;
+            if *n == 0 {
+                self.running.remove(session);
+            }
+        }
     }
 
     fn remove(&mut self, seq: u64) -> Option<Waiter> {
@@ -130,7 +151,7 @@ impl Gate {
         }
         if replacing {
             for w in &mut inner.waiting {
-                if w.session == session && w.endpoint == endpoint {
+                if w.session == session && w.endpoint == endpoint && !w.granted {
                     w.dropped = true;
                 }
             }
@@ -143,10 +164,19 @@ impl Gate {
             session: session.to_string(),
             endpoint: endpoint.to_string(),
             dropped: false,
+            granted: false,
         });
+        inner.grant();
         let deadline = Instant::now() + wait;
         loop {
             let me = inner.waiting.iter().find(|w| w.seq == seq);
+            if me.is_some_and(|w| w.granted) {
+                inner.remove(seq);
+                return Ok(Permit {
+                    gate: self,
+                    session: session.to_string(),
+                });
+            }
             if me.is_some_and(|w| w.dropped) {
                 inner.remove(seq);
                 return Err(ApiError::status(
@@ -154,19 +184,9 @@ impl Gate {
                     "a newer request of this page replaced this one",
                 ));
             }
-            if inner.total < PERMITS && inner.next_up() == Some(seq) {
-                inner.remove(seq);
-                inner.total += 1;
-                *inner.running.entry(session.to_string()).or_insert(0) += 1;
-                return Ok(Permit {
-                    gate: self,
-                    session: session.to_string(),
-                });
-            }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
                 inner.remove(seq);
-                self.turn.notify_all();
                 return Err(busy("this request waited too long for its turn"));
             }
             inner = self
@@ -220,6 +240,43 @@ mod tests {
         // nothing under way, before the busy session's second.
         assert_eq!(order.len(), 3);
         assert!(order[..2].contains(&"page"), "{order:?}");
+    }
+
+    #[test]
+    fn a_freed_permit_is_handed_over_at_once_whoever_wakes_first() {
+        // Every permit held by the busy session, and the page waiting behind two of its
+        // requests: giving one permit back hands it to the page there and then, before
+        // any waiting thread runs, and the next one to the busy session's oldest.
+        let gate = Gate::default();
+        let held: Vec<_> = (0..PERMITS)
+            .map(|_| gate.enter("busy", "tree", false).unwrap())
+            .collect();
+        {
+            let mut inner = gate.lock();
+            for (seq, session) in [(10, "busy"), (11, "busy"), (12, "page")] {
+                inner.waiting.push(Waiter {
+                    seq,
+                    session: session.to_string(),
+                    endpoint: "tree".to_string(),
+                    dropped: false,
+                    granted: false,
+                });
+            }
+        }
+        let granted = |gate: &Gate| -> Vec<u64> {
+            let inner = gate.lock();
+            inner
+                .waiting
+                .iter()
+                .filter(|w| w.granted)
+                .map(|w| w.seq)
+                .collect()
+        };
+        let mut held = held.into_iter();
+        drop(held.next());
+        assert_eq!(granted(&gate), [12]);
+        drop(held.next());
+        assert_eq!(granted(&gate), [10, 12]);
     }
 
     #[test]

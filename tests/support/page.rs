@@ -29,6 +29,19 @@ pub fn no_console_errors(session: &Session<'_>, when: &str) {
 /// Clicks pixel `(x, y)` of the image with the mouse and waits for its tree and steps;
 /// returns the page's click-to-tree time in milliseconds.
 pub fn click_pixel(session: &Session<'_>, x: u32, y: u32) -> f64 {
+    // The picture must hold still first (the same place for 100 ms): a panel that is still
+    // filling in may move it by a pixel between finding where to click and the click.
+    session.wait_for(
+        "the picture to stay where it is",
+        "const c = document.getElementById('image-0');
+         c.scrollIntoView({ block: 'center', inline: 'nearest' });
+         const r = c.getBoundingClientRect();
+         const at = [r.left, r.top, r.width, r.height, c.width, c.height].join(',');
+         const now = performance.now();
+         if (window.__pictureAt !== at) { window.__pictureAt = at; window.__pictureSince = now; }
+         return now - window.__pictureSince >= 100;",
+        LONG,
+    );
     // The whole window position (mouse events carry whole CSS pixels) that the page maps
     // to (x, y), found with the page's own formula: the picture may be drawn at any scale.
     let at = session.execute(
