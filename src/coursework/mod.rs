@@ -90,6 +90,7 @@ pub mod grade;
 pub mod guard;
 pub mod hints;
 pub mod measure;
+mod mistakes;
 pub mod report;
 pub mod run;
 pub mod scene_case;
