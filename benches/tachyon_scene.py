@@ -28,10 +28,6 @@ def sub(a, b):
     return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 
 
-def add(a, b):
-    return [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-
-
 def mul(s, a):
     return [s * a[0], s * a[1], s * a[2]]
 
