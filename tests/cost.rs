@@ -53,9 +53,9 @@ fn the_report_agrees_with_independent_renders() {
     };
     let load = || Ok(small_scene());
     let options = CostOptions {
-        repeat: 2,
+        runs: cost::RunPlan::exactly(2),
         quick: true,
-        threads: Some(2),
+        threads: 2,
         progress: false,
     };
     let run = cost::run_cost(&scene, base, adaptive, &load, options).unwrap();
@@ -136,13 +136,33 @@ fn the_report_agrees_with_independent_renders() {
         counted.min_weight = m.setting.settings.min_weight;
         let tracer = Tracer::new(&counted)
             .with_kernels(m.setting.settings.kernels)
-            .with_sampling(m.setting.settings.sampling);
+            .with_sampling(m.setting.settings.sampling)
+            .with_accel(m.setting.settings.accel);
         let (_, stats) = render::<Stats>(&tracer, RenderOptions::default()).unwrap();
         assert_eq!(m.rays, stats.rays, "{label}");
         assert_eq!(m.terminated, stats.terminated, "{label}");
-        // Timings: medians of the runs asked for, all finite.
+        // The cost per pixel: the counts over the picture's pixels.
+        let pixels = f64::from(scene.camera.width * scene.camera.height);
+        assert_eq!(
+            m.rays_per_pixel,
+            stats.rays.total() as f64 / pixels,
+            "{label}"
+        );
+        assert_eq!(m.intersection_tests, stats.intersection_tests, "{label}");
+        assert_eq!(
+            m.tests_per_pixel,
+            stats.intersection_tests as f64 / pixels,
+            "{label}"
+        );
+        assert!(
+            m.tests_per_pixel >= m.rays_per_pixel,
+            "{label}: a test per ray at least"
+        );
+        // Timings: the runs asked for, all finite; two runs give no 95% interval.
         assert_eq!(m.trace_s.runs, 2);
         assert!(m.trace_s.min <= m.trace_s.median && m.trace_s.median <= m.trace_s.max);
+        assert_eq!(m.trace_s.interval, [m.trace_s.min, m.trace_s.max]);
+        assert!(m.trace_s.confidence < 0.95 && !m.spread_within_target);
         assert!(m.whole_s.median >= m.trace_s.min && m.whole_s.max.is_finite());
     }
 
@@ -159,6 +179,16 @@ fn the_report_agrees_with_independent_renders() {
         assert_eq!(cheapest.len(), usize::from(!within.is_empty()), "{axis:?}");
         if let Some(c) = cheapest.first() {
             assert!(within.iter().all(|m| m.rays.total() >= c.rays.total()));
+            // Between as many rays, the fewest tests: the BVH on the accel axis.
+            assert!(within
+                .iter()
+                .all(|m| m.rays.total() > c.rays.total()
+                    || m.intersection_tests >= c.intersection_tests));
+        }
+        if axis == Axis::Accel {
+            let c = cheapest[0];
+            assert_eq!(c.setting.label, "bvh");
+            assert!(rows.iter().all(|m| m.rays == c.rays));
         }
     }
     // Fewer rays at a shallower depth; the deepest setting is the closest.
@@ -170,6 +200,16 @@ fn the_report_agrees_with_independent_renders() {
     assert!(depth
         .windows(2)
         .all(|w| w[0].rays.total() <= w[1].rays.total()));
+    // A deeper setting traces a superset of a shallower one's rays: on the rays and tests
+    // panels it is never drawn further left (cheaper), whatever the times.
+    for cost in [cost::Cost::Rays, cost::Cost::Tests] {
+        let xs: Vec<f64> = depth
+            .iter()
+            .map(|m| cost::panel_point(m, cost).0 .0)
+            .collect();
+        assert!(xs.windows(2).all(|w| w[0] <= w[1]), "{cost:?}: {xs:?}");
+        assert!(xs[0] < xs[xs.len() - 1], "{cost:?}: {xs:?}");
+    }
     assert!(depth[0].error.rmse > depth[depth.len() - 1].error.rmse);
     assert_eq!(run.heat_maps.len(), 5, "the accel axis has no heat map");
     // f32 kernels really run (the picture changes) and stay within single precision here.
@@ -251,7 +291,7 @@ fn the_command_writes_every_output_without_nan() {
         assert_eq!(heat.dimensions(), cost::with_scale_size(32, 24));
         assert!(heat.width() > 32 && heat.height() > 24);
     }
-    assert!(stdout.contains("median of 1 run(s)"));
+    assert!(stdout.contains("on 1 thread(s), 1 run(s) of each setting"));
     let json = std::fs::read_to_string(dir.join("cost.json")).unwrap();
     let csv = std::fs::read_to_string(dir.join("cost.csv")).unwrap();
     let svg = std::fs::read_to_string(dir.join("cost.svg")).unwrap();
@@ -268,7 +308,9 @@ fn the_command_writes_every_output_without_nan() {
         );
     }
     let report: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert_eq!(report["schema"], 1);
+    assert_eq!(report["schema"], 2);
+    // Timed on one thread unless asked for more.
+    assert_eq!(report["threads"], 1);
     let settings = report["settings"].as_array().unwrap();
     assert_eq!(csv.lines().count(), settings.len() + 1);
     // Every row has the header's columns, the label `adaptive(0.02, 2)` quoted as one.
@@ -304,6 +346,72 @@ fn the_command_writes_every_output_without_nan() {
             "heat-samples.png"
         ]
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn each_setting_runs_until_its_spread_is_small_or_its_budget_is_spent() {
+    let dir = scratch("budget");
+    let out = Command::new(env!("CARGO_BIN_EXE_whitted"))
+        .args([
+            "cost",
+            "scenes/whitted-1980.json",
+            "--quick",
+            "--width",
+            "16",
+            "--height",
+            "12",
+            "--max-runs",
+            "8",
+            "--out",
+        ])
+        .arg(&dir)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("on 1 thread(s), each setting run 6 to 8 times, until ± ≤ 5%"),
+        "{stdout}"
+    );
+    let json = std::fs::read_to_string(dir.join("cost.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(report["threads"], 1);
+    #[cfg(target_os = "linux")]
+    assert_eq!(report["clock"], "thread_cpu");
+    assert_eq!(report["runs"]["least"], 6);
+    assert_eq!(report["runs"]["most"], 8);
+    for m in report["settings"].as_array().unwrap() {
+        let t = &m["trace_s"];
+        let runs = t["runs"].as_u64().unwrap();
+        let spread = (t["interval"][1].as_f64().unwrap() - t["interval"][0].as_f64().unwrap())
+            / (2.0 * t["median"].as_f64().unwrap());
+        let within = m["spread_within_target"].as_bool().unwrap();
+        assert!((6..=8).contains(&runs), "{m}");
+        assert!(t["confidence"].as_f64().unwrap() >= 0.95, "{m}");
+        // Stopped early only when steady; not steady only at the budget.
+        assert_eq!(within, spread <= 0.05, "{m}");
+        assert!(within || runs == 8, "{m}");
+        // The table's row says so: `!` after its ± when the spread is not small.
+        let label = m["label"].as_str().unwrap();
+        let axis = m["axis"].as_str().unwrap();
+        let block: Vec<&str> = stdout
+            .lines()
+            .skip_while(|l| *l != axis)
+            .skip(2)
+            .take_while(|l| l.starts_with(' ') || l.starts_with('*'))
+            .collect();
+        let row = block
+            .iter()
+            .find(|l| l[2..].starts_with(&format!("{label} ")))
+            .unwrap_or_else(|| panic!("no row {label} in {block:?}"));
+        assert_eq!(row.contains("%!"), !within, "{row}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -419,9 +527,9 @@ fn the_lesson_heat_maps_are_what_the_lesson_command_makes_today() {
     };
     let load = || Ok(scene.clone());
     let options = CostOptions {
-        repeat: 1,
+        runs: cost::RunPlan::exactly(1),
         quick: true,
-        threads: None,
+        threads: 1,
         progress: false,
     };
     let run = cost::run_cost(&scene, base, adaptive, &load, options).unwrap();
@@ -437,6 +545,33 @@ fn the_lesson_heat_maps_are_what_the_lesson_command_makes_today() {
             map.file
         );
     }
+    // The lesson's plot was made by the same command on some day, with that day's times:
+    // its rays and tests panels (the right two thirds of the rows) do not depend on them,
+    // and hold the same texts at the same places as the plot of this run's counts.
+    let committed = std::fs::read_to_string(root().join("lessons/images/cost-whitted-1980.svg"))
+        .expect("the lesson's plot");
+    let fresh = cost::plot_svg(&run.report).unwrap();
+    let (width, height, _) = text_boxes(&fresh);
+    let counted = |svg: &str| -> Vec<(String, i64, i64)> {
+        let (_, _, boxes) = text_boxes(svg);
+        let mut texts: Vec<(String, i64, i64)> = boxes
+            .into_iter()
+            .filter(|b| b.x0 >= width / 3.0 && b.y1 < height - 190.0)
+            .map(|b| (b.text, b.x0.round() as i64, b.y0.round() as i64))
+            .collect();
+        texts.sort();
+        texts
+    };
+    let (ours, theirs) = (counted(&fresh), counted(&committed));
+    assert!(ours.len() > 100, "{}", ours.len());
+    assert!(ours.iter().any(|t| t.0 == "accel: tests"));
+    assert_eq!(
+        ours, theirs,
+        "lessons/images/cost-whitted-1980.svg is stale: re-run the lesson's command and copy cost.svg"
+    );
+    assert_eq!(text_boxes(&committed).0, width);
+    let problems = text_problems(&committed);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
 /// `*` and `?` of a `.gitignore` pattern: any run of characters but `/`, and one of them.
@@ -770,8 +905,20 @@ fn the_plot_texts_neither_overlap_nor_run_outside() {
         let dir = quick_cost(scene, name);
         let svg = std::fs::read_to_string(dir.join("cost.svg")).unwrap();
         let (_, _, boxes) = text_boxes(&svg);
-        // Every setting is labelled, and the whole panel of notes is there.
-        assert!(boxes.iter().any(|b| b.text == "adaptive(0.02, 2)"));
+        // Every setting is labelled on each of its three panels, every axis (accel too)
+        // has its row of time, rays and tests, and the notes are there.
+        let count = |text: &str| boxes.iter().filter(|b| b.text == text).count();
+        assert_eq!(count("adaptive(0.02, 2)"), 3);
+        assert_eq!(count("bvh"), 3);
+        for axis in Axis::ALL {
+            for cost in ["time", "rays", "tests"] {
+                assert_eq!(
+                    count(&format!("{}: {cost}", axis.name())),
+                    1,
+                    "{axis:?} {cost}"
+                );
+            }
+        }
         assert!(boxes.iter().any(|b| b.text.contains("Pareto")));
         assert!(boxes.len() > 60, "{}", boxes.len());
         let problems = text_problems(&svg);
@@ -799,9 +946,9 @@ fn the_plot_finds_room_for_labels_at_one_spot_and_at_the_edge() {
     };
     let load = || Ok(small_scene());
     let options = CostOptions {
-        repeat: 1,
+        runs: cost::RunPlan::exactly(1),
         quick: false,
-        threads: Some(1),
+        threads: 1,
         progress: false,
     };
     let mut report = cost::run_cost(&scene, base, adaptive, &load, options)
@@ -818,6 +965,7 @@ fn the_plot_finds_room_for_labels_at_one_spot_and_at_the_edge() {
         {
             i += 1;
             m.trace_s.median = if i == n { 0.02 } else { 0.01 };
+            m.trace_s.interval = [0.9 * m.trace_s.median, 1.2 * m.trace_s.median];
             if axis == Axis::MaxDepth {
                 m.error.rmse = 1e-3;
             }
@@ -834,5 +982,5 @@ fn the_plot_finds_room_for_labels_at_one_spot_and_at_the_edge() {
         .iter()
         .filter(|b| report.settings.iter().any(|m| m.setting.label == b.text))
         .count();
-    assert!(labels >= report.settings.len(), "{labels} labels");
+    assert!(labels >= 3 * report.settings.len(), "{labels} labels");
 }

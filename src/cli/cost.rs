@@ -7,7 +7,7 @@ use clap::Args;
 use super::SceneArgs;
 use crate::ground::error::{Error, Result};
 use crate::stages::sampling::Sampling;
-use crate::teach::cost::{self, CostOptions, Settings};
+use crate::teach::cost::{self, CostOptions, RunPlan, Settings};
 
 /// `whitted cost`.
 #[derive(Debug, Args)]
@@ -18,13 +18,18 @@ pub struct CostArgs {
     /// The folder for cost.json, cost.csv, cost.svg and the heat maps (made if missing).
     #[arg(long, default_value = ".")]
     pub out: PathBuf,
-    /// Timed runs per setting; the table shows their median (default 5, or 3 with --quick).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    /// Time each setting exactly N times, whatever the spread (instead of running until the
+    /// spread is small).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: Option<u32>,
+    /// The budget: at most N timed runs per setting (default 12; at least 6).
+    #[arg(long, value_name = "N", conflicts_with = "repeat", value_parser = clap::value_parser!(u32).range(6..=1000))]
+    pub max_runs: Option<u32>,
     /// A smaller, faster sweep: fewer settings, the image at most 160 pixels wide.
     #[arg(long)]
     pub quick: bool,
-    /// Worker threads (default: all cores).
+    /// Threads of the timed runs (default 1, the steadiest; the untimed renders use every
+    /// core).
     #[arg(long, value_parser = super::parse_threads)]
     pub threads: Option<usize>,
 }
@@ -65,12 +70,18 @@ pub fn run(args: &CostArgs) -> Result<()> {
         depth: args.scene.aa_depth,
     };
     let load = || args.scene.load().map(|s| s.with_size(size.0, size.1));
+    let runs = match (args.repeat, args.max_runs) {
+        (Some(n), _) => RunPlan::exactly(n as usize),
+        (None, Some(most)) => RunPlan {
+            most: most as usize,
+            ..RunPlan::default()
+        },
+        (None, None) => RunPlan::default(),
+    };
     let options = CostOptions {
-        repeat: args
-            .repeat
-            .map_or(if args.quick { 3 } else { 5 }, |r| r as usize),
+        runs,
         quick: args.quick,
-        threads: args.threads,
+        threads: args.threads.unwrap_or(1),
         progress: true,
     };
     let run = cost::run_cost(&scene, base, adaptive, &load, options)?;
@@ -87,7 +98,7 @@ pub fn run(args: &CostArgs) -> Result<()> {
     for (file, what) in [
         ("cost.json", "the sweep, JSON"),
         ("cost.csv", "the sweep, CSV"),
-        ("cost.svg", "error against time, SVG"),
+        ("cost.svg", "error against time, rays and tests, SVG"),
     ] {
         super::wrote(&at(file), what);
     }

@@ -35,14 +35,27 @@
 //! visibly different object.) Each setting is also compared with the picture at the
 //! scene's own settings (`own_max`, the largest channel difference), which isolates what
 //! changing this one axis does. The *cheapest* setting of an axis within 1/255 is the
-//! one tracing the fewest rays (the faster one when they trace as many), which does not
-//! depend on the machine or on timing noise.
+//! one tracing the fewest rays (then making the fewest intersection tests, then the
+//! faster), which does not depend on the machine or on timing noise unless two settings
+//! trace and test exactly as much.
 //!
-//! Times are medians of `repeat` runs: *trace* is the render alone, *whole* also loads the
-//! scene and encodes the PNG (in memory). Ray counts come from one more run with a
-//! [`Stats`](crate::record::stats::Stats) recorder, which is not timed: the timed runs record nothing.
+//! The cost that does not depend on the machine comes from one run of each setting with a
+//! [`Stats`](crate::record::stats::Stats) recorder, which is not timed: the rays traced
+//! and the intersection tests made, in all and per pixel. A setting that traces a
+//! superset of another's rays (a deeper `max_depth`, a smaller `min_weight`) never has
+//! fewer of either.
+//!
+//! The times come from runs that record nothing, on one thread unless asked for more
+//! (two threads share the caches and the machine's other work more unevenly than one):
+//! *trace* is the render alone, *whole* also loads the scene and encodes the PNG (in
+//! memory). The settings' runs are interleaved ([`sweep::interleaved`]), and each setting
+//! runs until the interval holding its median with 95% confidence is narrow
+//! ([`Timing::spread`] at most [`RunPlan::spread`]) or its budget of runs is spent; the
+//! report gives the fastest run, the median and that spread, and says which settings
+//! ran out of budget first.
 
 pub mod axes;
+pub mod clock;
 pub mod heat;
 #[cfg(feature = "cli")]
 pub mod layout;
@@ -61,14 +74,18 @@ use crate::scene::Scene;
 use crate::stages::sampling::Sampling;
 use crate::tracer::render::Image;
 
-pub use axes::{in_f32, in_f64, quick_size, sweep, Axis, Setting, Settings, Timing};
+pub use axes::{
+    in_f32, in_f64, median_interval, quick_size, sweep, Axis, RunPlan, Setting, Settings, Timing,
+};
+pub use clock::Clock;
 pub use heat::{heat_color, heat_map, with_colour_scale, with_scale_size};
 pub use metrics::{image_error, pareto_front, pixel_difference, ImageError, ONE_STEP, STRAY_SHARE};
 #[cfg(feature = "cli")]
-pub use plot::plot_svg;
+pub use plot::{panel_point, plot_svg, Cost};
 pub use report::{
     csv_text, mark_cheapest, table_text, CostReport, HeatMap, Measurement, Reference,
 };
+pub use sweep::interleaved;
 
 /// The reference's `max_depth` (unless the scene asks for more).
 pub const REFERENCE_MAX_DEPTH: u32 = 16;
@@ -80,17 +97,38 @@ pub const REFERENCE_SAMPLES: u32 = 8;
 pub const QUICK_WIDTH: u32 = 160;
 
 /// Version of the `cost.json` layout.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
+
+/// Timed runs every setting gets by default: the fewest whose median has a 95% interval
+/// ([`median_interval`]).
+pub const LEAST_RUNS: usize = 6;
+
+/// The default budget of timed runs per setting.
+pub const MOST_RUNS: usize = 12;
+
+/// The default spread at which a setting needs no more runs: ±5% around the median.
+pub const TARGET_SPREAD: f64 = 0.05;
+
+impl Default for RunPlan {
+    fn default() -> Self {
+        Self {
+            least: LEAST_RUNS,
+            most: MOST_RUNS,
+            spread: TARGET_SPREAD,
+        }
+    }
+}
 
 /// How to run the sweep.
 #[derive(Clone, Copy, Debug)]
 pub struct CostOptions {
-    /// Timed runs per setting (at least 1).
-    pub repeat: usize,
+    /// How many timed runs each setting gets.
+    pub runs: RunPlan,
     /// The smaller, faster sweep.
     pub quick: bool,
-    /// Worker threads; `None` uses every core.
-    pub threads: Option<usize>,
+    /// Worker threads of the timed runs (at least 1); the untimed renders (references and
+    /// counts) use every core.
+    pub threads: usize,
     /// Show a progress bar on stderr (only when it is a terminal).
     pub progress: bool,
 }
@@ -101,7 +139,7 @@ pub struct CostOptions {
 /// Returns the report and the pictures [`write_outputs`] needs.
 ///
 /// # Errors
-/// [`Error::Usage`] if the thread pool cannot be built; whatever `load` returns.
+/// [`Error::Usage`] if the timing threads cannot be started; whatever `load` returns.
 pub fn run_cost(
     scene: &Scene,
     base: Settings,
@@ -109,25 +147,12 @@ pub fn run_cost(
     load: &(dyn Fn() -> Result<Scene> + Sync),
     options: CostOptions,
 ) -> Result<CostRun> {
-    let pool = {
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(threads) = options.threads {
-            builder = builder.num_threads(threads);
-        }
-        builder
-            .build()
-            .map_err(|e| Error::Usage(format!("cannot start the worker threads: {e}")))?
-    };
-    pool.install(|| {
-        sweep::sweep_in_pool(
-            scene,
-            base,
-            adaptive,
-            load,
-            options,
-            pool.current_num_threads(),
-        )
-    })
+    let threads = options.threads.max(1);
+    let timing = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Usage(format!("cannot start {threads} timing thread(s): {e}")))?;
+    sweep::sweep_in_pool(scene, base, adaptive, load, options, &timing, threads)
 }
 
 /// What [`run_cost`] returns: the report and the pictures behind it.

@@ -10,7 +10,8 @@ use crate::record::stats::{RayCounts, ShadowCounts, Terminations};
 use crate::stages::choice::KernelChoice;
 use crate::stages::sampling::Sampling;
 
-use super::axes::{Axis, Setting, Settings, Timing};
+use super::axes::{Axis, RunPlan, Setting, Settings, Timing};
+use super::clock::Clock;
 use super::metrics::ImageError;
 
 /// What one setting cost and what it lost.
@@ -23,6 +24,13 @@ pub struct Measurement {
     pub trace_s: Timing,
     /// Load + render + PNG encoding.
     pub whole_s: Timing,
+    /// The trace time's spread is at most the plan's (with 95% confidence): false when the
+    /// budget of runs ran out first.
+    pub spread_within_target: bool,
+    /// Rays of every kind, per pixel: the cost that does not depend on the machine.
+    pub rays_per_pixel: f64,
+    /// Ray-object intersection tests, per pixel.
+    pub tests_per_pixel: f64,
     /// Rays by kind.
     pub rays: RayCounts,
     /// Ray-object intersection tests.
@@ -66,10 +74,12 @@ pub struct CostReport {
     pub image: [u32; 2],
     /// `--quick`.
     pub quick: bool,
-    /// Timed runs per setting.
-    pub repeat: usize,
-    /// Worker threads.
+    /// How many timed runs each setting got.
+    pub runs: RunPlan,
+    /// Worker threads of the timed runs.
     pub threads: usize,
+    /// The clock the timed runs read.
+    pub clock: Clock,
     /// The scene's own settings, from which each axis is swept.
     pub base: Settings,
     /// The references: for the samples axis, and at the scene's sampling for the others.
@@ -91,8 +101,9 @@ impl CostReport {
     }
 }
 
-/// Marks, on each axis, the setting within 1/255 that traces the fewest rays (the faster
-/// one between settings tracing as many).
+/// Marks, on each axis, the setting within 1/255 that traces the fewest rays; between
+/// settings tracing as many, the one making the fewest intersection tests; between those,
+/// the faster.
 pub fn mark_cheapest(measurements: &mut [Measurement]) {
     for axis in Axis::ALL {
         let best = measurements
@@ -103,6 +114,7 @@ pub fn mark_cheapest(measurements: &mut [Measurement]) {
                 a.rays
                     .total()
                     .cmp(&b.rays.total())
+                    .then(a.intersection_tests.cmp(&b.intersection_tests))
                     .then(a.trace_s.median.total_cmp(&b.trace_s.median))
             })
             .map(|(i, _)| i);
@@ -171,7 +183,13 @@ pub fn table_text(report: &CostReport) -> String {
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "* the cheapest setting of its axis within 1/255 of the reference (≤ 1% of pixels off by more than 1/255, fewest rays)"
+        "* the cheapest setting of its axis within 1/255 of the reference (≤ 1% of pixels off by more than 1/255; fewest rays, then fewest tests, then fastest)"
+    );
+    let _ = writeln!(
+        out,
+        "! after its {1} run(s), the spread of its times is above ±{0:.0}%, or the runs are too few for a 95% interval: differences smaller than its ± are noise",
+        100.0 * report.runs.spread,
+        report.runs.most
     );
     out
 }
@@ -198,10 +216,22 @@ fn preamble(report: &CostReport) -> String {
             reference.rays.total()
         );
     }
+    let plan = &report.runs;
+    let runs = if plan.least >= plan.most {
+        format!("{} run(s) of each setting", plan.most)
+    } else {
+        format!(
+            "each setting run {} to {} times, until ± ≤ {:.0}%",
+            plan.least,
+            plan.most,
+            100.0 * plan.spread
+        )
+    };
     let _ = writeln!(
         out,
-        "times: median of {} run(s) on {} thread(s), in ms; ± is (slowest − fastest) / median",
-        report.repeat, report.threads
+        "times: {} in ms, on {} thread(s), {runs}, the settings' runs interleaved; fastest run and median; ± is half the interval holding the median with 95% confidence, relative to it",
+        report.clock.name(),
+        report.threads
     );
     let _ = writeln!(out);
     out
@@ -211,7 +241,7 @@ fn preamble(report: &CostReport) -> String {
 /// times.
 fn column_header() -> String {
     format!(
-        "  {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>7} {:>7} {:>8} | {:>8} {:>4} {:>8}",
+        "  {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>7} {:>7} {:>8} {:>8} {:>9} | {:>8} {:>8} {:>5} {:>4} {:>8}",
         "setting",
         "viewing",
         "shadow",
@@ -224,20 +254,30 @@ fn column_header() -> String {
         "max",
         ">1/255",
         "own max",
-        "trace",
+        "rays/px",
+        "tests/px",
+        "min",
+        "median",
         "±",
+        "runs",
         "whole"
     )
 }
 
-/// One setting's row of the table, starred when it is the cheapest of its axis.
+/// One setting's row of the table, starred when it is the cheapest of its axis; its `±`
+/// marked `!` when the spread is above the plan's.
 fn table_row(m: &Measurement) -> String {
     let psnr = m
         .error
         .psnr_db
         .map_or_else(|| "identical".to_string(), |p| format!("{p:.1}"));
+    let spread = format!(
+        "{:.0}%{}",
+        100.0 * m.trace_s.spread(),
+        if m.spread_within_target { "" } else { "!" }
+    );
     format!(
-        "{} {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9.3e} {:>9} {:>7.4} {:>6.2}% {:>8.1e} | {:>8} {:>3.0}% {:>8}",
+        "{} {:<17} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>9.3e} {:>9} {:>7.4} {:>6.2}% {:>8.1e} {:>8.2} {:>9.1} | {:>8} {:>8} {:>5} {:>4} {:>8}",
         if m.cheapest { "*" } else { " " },
         m.setting.label,
         m.rays.viewing,
@@ -251,8 +291,12 @@ fn table_row(m: &Measurement) -> String {
         m.error.max_difference,
         100.0 * m.error.share_over_one_step,
         m.own_max_difference,
+        m.rays_per_pixel,
+        m.tests_per_pixel,
+        ms(m.trace_s.min),
         ms(m.trace_s.median),
-        100.0 * m.trace_s.spread(),
+        spread,
+        m.trace_s.runs,
         ms(m.whole_s.median),
     )
 }
@@ -272,8 +316,9 @@ fn csv_field(text: &str) -> String {
 pub fn csv_text(report: &CostReport) -> String {
     let mut out = String::from(
         "axis,setting,max_depth,min_weight,sampling,kernels,accel,trace_median_s,trace_min_s,trace_max_s,\
+trace_low_s,trace_high_s,trace_confidence,trace_spread,spread_within_target,\
 whole_median_s,whole_min_s,whole_max_s,runs,viewing_rays,shadow_rays,reflection_rays,\
-refraction_rays,intersection_tests,missed,cut_max_depth,cut_below_min_weight,\
+refraction_rays,intersection_tests,rays_per_pixel,tests_per_pixel,missed,cut_max_depth,cut_below_min_weight,\
 total_internal_reflection,effect_off,rmse,psnr_db,max_difference,share_over_1_255,\
 own_max_difference,within_1_255,cheapest\n",
     );
@@ -282,7 +327,7 @@ own_max_difference,within_1_255,cheapest\n",
         let t = &m.terminated;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{},{},{},{},{},{:.6e},{},{:.6e},{:.6},{:.6e},{},{}",
+            "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.4},{:.4},{},{},{},{},{},{:.6e},{},{:.6e},{:.6},{:.6e},{},{}",
             m.setting.axis.name(),
             csv_field(&m.setting.label),
             s.max_depth,
@@ -296,6 +341,11 @@ own_max_difference,within_1_255,cheapest\n",
             m.trace_s.median,
             m.trace_s.min,
             m.trace_s.max,
+            m.trace_s.interval[0],
+            m.trace_s.interval[1],
+            m.trace_s.confidence,
+            m.trace_s.spread(),
+            m.spread_within_target,
             m.whole_s.median,
             m.whole_s.min,
             m.whole_s.max,
@@ -305,6 +355,8 @@ own_max_difference,within_1_255,cheapest\n",
             m.rays.reflection,
             m.rays.refraction,
             m.intersection_tests,
+            m.rays_per_pixel,
+            m.tests_per_pixel,
             t.missed,
             t.max_depth,
             t.below_min_weight,
