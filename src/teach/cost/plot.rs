@@ -79,7 +79,7 @@ impl Cost {
 }
 
 /// Where a setting goes on a panel of `cost`: its cost along x (the median in ms for
-/// time), its RMSE (at least [`FLOOR`]) along y, and for time the interval's ends (ms).
+/// time), its RMSE (at least 1e-7) along y, and for time the interval's ends (ms).
 #[must_use]
 pub fn panel_point(m: &Measurement, cost: Cost) -> ((f64, f64), Option<(f64, f64)>) {
     let y = m.error.rmse.max(FLOOR);
