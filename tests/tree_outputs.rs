@@ -123,3 +123,117 @@ fn bad_tree_outputs_fail_before_rendering_and_write_nothing() {
     assert!(out.stdout.is_empty(), "nothing printed before the error");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// The bytes per node of the JSON tree `trace --json` writes for `scene` at `max_depth`.
+fn json_bytes_per_node(dir: &std::path::Path, scene: &std::path::Path, max_depth: u32) -> f64 {
+    let json = dir.join(format!("tree-{max_depth}.json"));
+    let out = whitted(&[
+        "trace",
+        scene.to_str().unwrap(),
+        "--pixel",
+        "0,0",
+        "--max-depth",
+        &max_depth.to_string(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&json).unwrap();
+    // Every node has one outcome (the JSON nests deeper than serde_json parses by default).
+    let nodes = text.matches("\"outcome\": ").count();
+    // One reflection and one shadow ray per level, and the last reflection cut.
+    assert_eq!(nodes, 2 * max_depth as usize + 1, "{max_depth}");
+    text.len() as f64 / nodes as f64
+}
+
+#[test]
+fn a_deep_trees_json_grows_with_its_nodes_not_with_depth_times_nodes() {
+    let dir = scratch("deep-json");
+    // The eye inside a mirror sphere: the viewing ray reflects down every level.
+    let scene = dir.join("chain.json");
+    std::fs::write(
+        &scene,
+        r#"{"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 1], "fov_deg": 40, "width": 1, "height": 1},
+            "min_weight": 0, "lights": [{"position": [0, 0.5, 0]}],
+            "materials": {"mirror": {"kd": 0.1, "ks": 0.9}},
+            "objects": [{"sphere": {"center": [0.1, 0.2, 0.3], "radius": 5}, "material": "mirror"}]}"#,
+    )
+    .unwrap();
+    let shallow = json_bytes_per_node(&dir, &scene, 4);
+    let deep = json_bytes_per_node(&dir, &scene, 64);
+    // Fully indented, a node at depth 64 cost 5.4 times one at depth 4 (6741 bytes against
+    // 1243); indented at most 16 levels, about 1.6 times, whatever the depth.
+    let bound = whitted::tracer::budget::TREE_JSON_BYTES_PER_NODE as f64;
+    assert!(
+        deep < 2.0 * shallow && deep < bound && shallow < bound,
+        "{deep:.0} bytes per node at depth 64, {shallow:.0} at depth 4"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn the_tree_limit_the_error_suggests_is_one_that_works_and_says_what_it_costs() {
+    let dir = scratch("suggested-limit");
+    // The eye inside a glass ball inside a mirror room: every hit on the ball splits.
+    let scene = dir.join("bush.json");
+    std::fs::write(
+        &scene,
+        r#"{"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 1], "fov_deg": 40, "width": 1, "height": 1},
+            "min_weight": 0, "max_depth": 64, "max_rays_per_pixel": 3000,
+            "lights": [{"position": [0, 2.5, 0]}],
+            "materials": {"mirror": {"kd": 0.1, "ks": 0.9}, "glass": {"ks": 0.5, "kt": 0.5, "ior": 1.2}},
+            "objects": [{"sphere": {"center": [0.1, 0.2, 0.3], "radius": 5}, "material": "mirror"},
+                        {"sphere": {"center": [0, 0, 0], "radius": 1}, "material": "glass"}]}"#,
+    )
+    .unwrap();
+    let json = dir.join("t.json");
+    let trace = |limit: &str| {
+        whitted(&[
+            "trace",
+            scene.to_str().unwrap(),
+            "--pixel",
+            "0,0",
+            "--max-tree-nodes",
+            limit,
+            "--json",
+            json.to_str().unwrap(),
+        ])
+    };
+    let refused = trace("1000");
+    assert_eq!(refused.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&refused.stderr).to_string();
+    let suggested = message
+        .split("--max-tree-nodes ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .unwrap_or_else(|| panic!("{message}"));
+    let megabytes: u64 = message
+        .split("its JSON is at most ")
+        .nth(1)
+        .and_then(|rest| rest.split(" MB").next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{message}"));
+    assert!(!json.exists());
+    let out = trace(suggested);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&json).unwrap();
+    assert_eq!(
+        text.matches("\"outcome\": ").count().to_string(),
+        suggested,
+        "the suggestion is the tree's size"
+    );
+    assert!(
+        text.len() as u64 <= megabytes * 1_000_000,
+        "{} bytes, said at most {megabytes} MB",
+        text.len()
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -61,7 +61,7 @@ pub fn run(args: &TraceArgs) -> Result<()> {
     crate::output::write_stdout(&output::text::tree_text(tree))?;
     let (x, y) = args.pixel;
     if let Some(path) = &args.json {
-        output::atomic::write_atomic(path, output::json::to_pretty(tree)?.as_bytes())?;
+        output::json::write_pretty(path, tree)?;
         super::wrote(path, &format!("ray tree of pixel {x},{y}, JSON"));
     }
     if let Some(path) = &args.svg {

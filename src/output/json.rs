@@ -10,15 +10,145 @@ use crate::record::raytree::{PixelTree, TreeRecorder};
 use crate::tracer::render::in_pool;
 use crate::tracer::Tracer;
 
-/// A value as pretty JSON text.
+/// The deepest nesting whose lines are indented further: below it, lines keep the
+/// indentation of this level. A ray tree nests two levels per generation, so a tree down
+/// to depth 6 is indented in full, and the bytes of a deeper tree grow with its nodes, not
+/// with depth × nodes (at `max_depth` 64, full indentation would be some 260 spaces a line).
+pub const MAX_INDENT_LEVELS: usize = 16;
+
+/// Pretty JSON, two spaces per level as `serde_json`'s own pretty printer, but indented at
+/// most [`MAX_INDENT_LEVELS`] levels deep.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BoundedPretty {
+    level: usize,
+    has_value: bool,
+}
+
+impl BoundedPretty {
+    fn indent<W: ?Sized + std::io::Write>(&self, out: &mut W) -> std::io::Result<()> {
+        const SPACES: &[u8] = &[b' '; 2 * MAX_INDENT_LEVELS];
+        out.write_all(&SPACES[..2 * self.level.min(MAX_INDENT_LEVELS)])
+    }
+
+    fn open<W: ?Sized + std::io::Write>(
+        &mut self,
+        out: &mut W,
+        bracket: &[u8],
+    ) -> std::io::Result<()> {
+        self.level += 1;
+        self.has_value = false;
+        out.write_all(bracket)
+    }
+
+    fn close<W: ?Sized + std::io::Write>(
+        &mut self,
+        out: &mut W,
+        bracket: &[u8],
+    ) -> std::io::Result<()> {
+        self.level -= 1;
+        if self.has_value {
+            out.write_all(b"\n")?;
+            self.indent(out)?;
+        }
+        out.write_all(bracket)
+    }
+
+    fn item<W: ?Sized + std::io::Write>(
+        &mut self,
+        out: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        out.write_all(if first { b"\n" } else { b",\n" })?;
+        self.indent(out)
+    }
+}
+
+impl serde_json::ser::Formatter for BoundedPretty {
+    fn begin_array<W: ?Sized + std::io::Write>(&mut self, out: &mut W) -> std::io::Result<()> {
+        self.open(out, b"[")
+    }
+    fn end_array<W: ?Sized + std::io::Write>(&mut self, out: &mut W) -> std::io::Result<()> {
+        self.close(out, b"]")
+    }
+    fn begin_array_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        out: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        self.item(out, first)
+    }
+    fn end_array_value<W: ?Sized + std::io::Write>(&mut self, _out: &mut W) -> std::io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+    fn begin_object<W: ?Sized + std::io::Write>(&mut self, out: &mut W) -> std::io::Result<()> {
+        self.open(out, b"{")
+    }
+    fn end_object<W: ?Sized + std::io::Write>(&mut self, out: &mut W) -> std::io::Result<()> {
+        self.close(out, b"}")
+    }
+    fn begin_object_key<W: ?Sized + std::io::Write>(
+        &mut self,
+        out: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        self.item(out, first)
+    }
+    fn begin_object_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        out: &mut W,
+    ) -> std::io::Result<()> {
+        out.write_all(b": ")
+    }
+    fn end_object_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        _out: &mut W,
+    ) -> std::io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+}
+
+/// Writes `value` as pretty JSON ([`BoundedPretty`]) to `out`.
+///
+/// # Errors
+/// The writer's.
+pub fn write_pretty_to<T: Serialize + ?Sized>(
+    value: &T,
+    out: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
+    let mut serializer = serde_json::Serializer::with_formatter(out, BoundedPretty::default());
+    value
+        .serialize(&mut serializer)
+        .map_err(std::io::Error::other)
+}
+
+/// A value as pretty JSON text ([`BoundedPretty`]).
 ///
 /// # Errors
 /// [`Error::Write`] if the value cannot be serialised (it always can for this crate's types).
-pub fn to_pretty<T: Serialize>(value: &T) -> Result<String> {
-    serde_json::to_string_pretty(value).map_err(|e| Error::Write {
+pub fn to_pretty<T: Serialize + ?Sized>(value: &T) -> Result<String> {
+    let mut bytes = Vec::new();
+    write_pretty_to(value, &mut bytes).map_err(|e| Error::Write {
+        path: "<json>".into(),
+        message: e.to_string(),
+    })?;
+    String::from_utf8(bytes).map_err(|e| Error::Write {
         path: "<json>".into(),
         message: e.to_string(),
     })
+}
+
+/// Writes `value` as pretty JSON ([`BoundedPretty`]) to the file at `path`, as it is
+/// serialised (no copy of the whole text in memory) and put in place all at once
+/// ([`crate::output::atomic::AtomicFile`]).
+///
+/// # Errors
+/// [`Error::Write`] if the file cannot be written.
+pub fn write_pretty<T: Serialize + ?Sized>(path: &std::path::Path, value: &T) -> Result<()> {
+    let mut file = crate::output::atomic::AtomicFile::create(path)?;
+    write_pretty_to(value, &mut file).map_err(|e| file.error(&e))?;
+    file.commit()
 }
 
 /// One tree per line (JSON Lines), for `--tree-jsonl`.
@@ -146,6 +276,29 @@ pub fn stream_trees(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shallow_json_is_printed_as_serde_json_prints_it() {
+        let v =
+            serde_json::json!({"a": [1, [], {}, {"b": [2.5, "x"]}], "c": null, "d": {"e": true}});
+        assert_eq!(
+            to_pretty(&v).unwrap(),
+            serde_json::to_string_pretty(&v).unwrap()
+        );
+    }
+
+    #[test]
+    fn indentation_stops_growing_at_its_bound() {
+        let mut v = serde_json::json!(1);
+        for _ in 0..40 {
+            v = serde_json::json!({ "k": [v] });
+        }
+        let text = to_pretty(&v).unwrap();
+        let widest = text.lines().map(|l| l.len() - l.trim_start().len()).max();
+        assert_eq!(widest, Some(2 * MAX_INDENT_LEVELS));
+        let back: Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, v, "the text is the same JSON");
+    }
 
     #[test]
     fn significant_digits() {

@@ -228,7 +228,7 @@ fn write_trees(
     say: &mut dyn FnMut(Said<'_>),
 ) -> Result<()> {
     if let Some(path) = request.tree_json {
-        output::atomic::write_atomic(path, output::json::to_pretty(&trees)?.as_bytes())?;
+        output::json::write_pretty(path, trees)?;
         say(Said::Wrote(
             path,
             format!("{} ray tree(s), JSON", trees.len()),

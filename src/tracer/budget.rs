@@ -20,9 +20,16 @@ use crate::stages::sampling::Sampling;
 use crate::tracer::Tracer;
 
 /// The default limit on the nodes of a ray tree that `trace`, `explain` or `render
-/// --trace` record and write (`--max-tree-nodes`): about 30 MB of JSON, far more than any
-/// shipped scene's largest tree (a few hundred nodes, a few thousand at 16×16 samples).
+/// --trace` record and write (`--max-tree-nodes`): at most 50 MB of JSON
+/// ([`TREE_JSON_BYTES_PER_NODE`]), far more than any shipped scene's largest tree (a few
+/// hundred nodes, a few thousand at 16×16 samples).
 pub const DEFAULT_MAX_TREE_NODES: u64 = 20_000;
+
+/// The most bytes one node takes in a tree's pretty JSON (`trace --json`, `render
+/// --tree-json`), at any depth, since the JSON's indentation stops growing 16 levels deep
+/// (`tests/tree_outputs.rs` checks it at depths 4 and 64); the memory a recorded tree
+/// takes while it is written is of the same order.
+pub const TREE_JSON_BYTES_PER_NODE: u64 = 2_500;
 
 /// The most a tree can hold: rays traced, and nodes (rays traced plus branches cut).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -299,8 +306,9 @@ pub fn check_tree_sizes(
             return Err(crate::ground::error::Error::Usage(format!(
                 "the ray tree of pixel {x},{y} has {nodes} nodes, more than the limit of \
                  {limit} for a tree that is recorded and written; raise it with \
-                 --max-tree-nodes {nodes}, or make the tree smaller (--max-depth, \
-                 --min-weight, --max-rays-per-pixel)"
+                 --max-tree-nodes {nodes} (its JSON is at most {} MB), or make the tree \
+                 smaller (--max-depth, --min-weight, --max-rays-per-pixel)",
+                (nodes * TREE_JSON_BYTES_PER_NODE).div_ceil(1_000_000)
             )));
         }
     }
