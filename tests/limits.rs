@@ -619,3 +619,54 @@ fn a_jpeg_texture_loads_within_the_same_limit() {
     assert_eq!((texture.width, texture.height), (w, h));
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn diff_and_coursework_answers_read_their_input_within_a_limit() {
+    let dir = scratch("input-limits");
+    // An endless device is read no further than the limit, at once, with the flag named.
+    #[cfg(unix)]
+    for args in [
+        &["diff", "/dev/zero", "/dev/zero"][..],
+        &["coursework", "answers", "/dev/zero"][..],
+    ] {
+        let out = whitted_within(root(), args, Duration::from_secs(20));
+        let stderr = text(&out.stderr);
+        assert!(
+            matches!(out.status.code(), Some(1 | 2))
+                && stderr.contains("cannot read /dev/zero: it gives more than 67108864 bytes")
+                && stderr.contains("--max-input-bytes"),
+            "{args:?}: {stderr}"
+        );
+    }
+    // A file over the limit is refused from its size (a sparse file, no disk).
+    let big = dir.join("cases.json");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(100 << 20)
+        .unwrap();
+    let out = whitted_within(
+        root(),
+        &["coursework", "answers", big.to_str().unwrap()],
+        Duration::from_secs(20),
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("the file is 104857600 bytes, more than the limit of 67108864"),
+        "{}",
+        text(&out.stderr)
+    );
+    // The flag lowers and raises the limit.
+    let cases = text(&whitted(&["coursework", "cases", "--assignment", "sphere"]).stdout);
+    let small = dir.join("sphere.json");
+    std::fs::write(&small, &cases).unwrap();
+    let path = small.to_str().unwrap();
+    let size = cases.len().to_string();
+    let under = (cases.len() - 1).to_string();
+    let refused = whitted(&["coursework", "answers", path, "--max-input-bytes", &under]);
+    assert_eq!(refused.status.code(), Some(1), "{}", text(&refused.stderr));
+    assert!(text(&refused.stderr).contains(&format!("the file is {size} bytes")));
+    let out = whitted(&["coursework", "answers", path, "--max-input-bytes", &size]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), cases);
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -237,3 +237,59 @@ fn the_tree_limit_the_error_suggests_is_one_that_works_and_says_what_it_costs() 
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn diff_reads_a_tree_of_the_deepest_max_depth_and_locates_deeper_nesting() {
+    let dir = scratch("deep-diff");
+    let scene = dir.join("chain.json");
+    std::fs::write(
+        &scene,
+        r#"{"camera": {"eye": [0, 0, 0], "look_at": [0, 0, 1], "fov_deg": 40, "width": 1, "height": 1},
+            "min_weight": 0, "max_depth": 64, "lights": [{"position": [0, 0.5, 0]}],
+            "materials": {"mirror": {"kd": 0.1, "ks": 0.9}},
+            "objects": [{"sphere": {"center": [0.1, 0.2, 0.3], "radius": 5}, "material": "mirror"}]}"#,
+    )
+    .unwrap();
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    for (path, depth) in [(&a, "64"), (&b, "63")] {
+        let out = whitted(&[
+            "trace",
+            scene.to_str().unwrap(),
+            "--pixel",
+            "0,0",
+            "--max-depth",
+            depth,
+            "--json",
+            path.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let same = whitted(&["diff", a.to_str().unwrap(), a.to_str().unwrap()]);
+    assert!(
+        same.status.success(),
+        "{}",
+        String::from_utf8_lossy(&same.stderr)
+    );
+    let differ = whitted(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(
+        differ.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&differ.stderr)
+    );
+    // Deeper than any tree: refused where it gets too deep, before it is parsed.
+    let nested = dir.join("nested.json");
+    std::fs::write(&nested, format!("\n{}", "[".repeat(200))).unwrap();
+    let out = whitted(&["diff", nested.to_str().unwrap(), a.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("nested.json:2:137: nested more than 136 levels deep"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use crate::coursework::cases::builtin;
-use crate::coursework::teacher::{answered, grade_class, new_project, repository};
+use crate::coursework::teacher::{grade_class, new_project, repository};
 use crate::coursework::template::Dependency;
 use crate::coursework::Assignment;
 use crate::ground::error::{Error, Result};
@@ -98,6 +98,11 @@ pub struct AnswersArgs {
     /// Where to write the file with the answers (default: print it).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// The largest case file read, in bytes (default 67108864 = 64 MiB), checked from its
+    /// size before it is read.
+    #[arg(long, default_value_t = crate::coursework::answers::MAX_CASE_FILE_BYTES,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_input_bytes: u64,
 }
 
 /// `whitted coursework cases`.
@@ -138,7 +143,10 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             }
         }
         CourseworkCommand::Answers(answers) => {
-            let filled = answered(&answers.file)?;
+            let filled = crate::coursework::answers::answered_within(
+                &answers.file,
+                answers.max_input_bytes,
+            )?;
             match &answers.output {
                 Some(path) => output::atomic::write_atomic(path, filled.as_bytes())?,
                 None => crate::output::write_stdout(&filled)?,

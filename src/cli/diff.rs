@@ -93,17 +93,68 @@ fn parse_tolerance(text: &str) -> std::result::Result<(Option<Quantity>, f64), S
     }
 }
 
-/// The trees of a file: one tree, or an array of them; at most `limit` bytes.
+/// The deepest nesting of arrays and objects a tree file may have: a tree of the deepest
+/// `max_depth` nests two levels per generation, under an array of trees, the tree, its
+/// samples, and a node's hit point.
+pub const MAX_TREE_NESTING: usize = 2 * crate::scene::MAX_DEPTH_LIMIT as usize + 8;
+
+/// The line and column (from 1) where `bytes`, read as JSON, first nest arrays and objects
+/// more than `limit` levels deep; `None` if they never do.
+fn too_deep(bytes: &[u8], limit: usize) -> Option<(usize, usize)> {
+    let (mut depth, mut in_string, mut escaped) = (0usize, false, false);
+    let (mut line, mut line_start) = (1, 0);
+    for (i, &b) in bytes.iter().enumerate() {
+        if in_string {
+            match (escaped, b) {
+                (true, _) => escaped = false,
+                (false, b'\\') => escaped = true,
+                (false, b'"') => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        match b {
+            b'"' => in_string = true,
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > limit {
+                    return Some((line, i - line_start + 1));
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            b'\n' => (line, line_start) = (line + 1, i + 1),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The trees of a file: one tree, or an array of them; at most `limit` bytes, nested at
+/// most [`MAX_TREE_NESTING`] levels (checked before it is parsed, which then needs no
+/// other bound on its recursion).
 fn read_trees(path: &Path, limit: u64) -> Result<Vec<PixelTree>> {
+    use serde::Deserialize;
     let bytes = read_input(path, limit, "a tree file")?;
-    let value: serde_json::Value = serde_json::from_slice(&bytes).map_err(|e| {
+    if let Some((line, column)) = too_deep(&bytes, MAX_TREE_NESTING) {
+        return Err(Error::Usage(format!(
+            "{}:{line}:{column}: nested more than {MAX_TREE_NESTING} levels deep, deeper \
+             than any ray tree (max_depth is at most {})",
+            path.display(),
+            crate::scene::MAX_DEPTH_LIMIT
+        )));
+    }
+    let not_json = |e: serde_json::Error| {
         Error::Usage(format!(
             "{}:{}:{}: not JSON: {e}",
             path.display(),
             e.line(),
             e.column()
         ))
-    })?;
+    };
+    let mut deserializer = serde_json::Deserializer::from_slice(&bytes);
+    deserializer.disable_recursion_limit();
+    let value = serde_json::Value::deserialize(&mut deserializer).map_err(not_json)?;
+    deserializer.end().map_err(not_json)?;
     let parsed = if value.is_array() {
         serde_json::from_value::<Vec<PixelTree>>(value)
     } else {
@@ -238,5 +289,17 @@ fn run_images(args: &DiffArgs) -> Result<()> {
         Ok(())
     } else {
         Err(Error::Status(1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_is_counted_outside_strings_and_located() {
+        assert_eq!(too_deep(br#"{"a": [1, {"b": "[[[["}]}"#, 3), None);
+        assert_eq!(too_deep(b"[\n [[\"\\\"[\"]]]", 2), Some((2, 3)));
+        assert_eq!(too_deep(b"[[]]", 1), Some((1, 2)));
     }
 }

@@ -10,6 +10,24 @@ use crate::stages::kernels::Robust;
 
 use super::cases::{parse_cases, CaseKind};
 
+/// The default limit on the size of a case file `whitted coursework answers` reads
+/// (`--max-input-bytes`): 64 MiB, as for the files `whitted diff` reads, far more than
+/// any case file needs.
+pub const MAX_CASE_FILE_BYTES: u64 = 64 << 20;
+
+/// The case file at `file` (at most `max_bytes` of UTF-8 text, its size checked before
+/// it is read) with the reference's answers filled in, as [`with_reference_answers`].
+///
+/// # Errors
+/// [`Error::Read`] for a file that cannot be read or is over `max_bytes` (naming
+/// `--max-input-bytes`); as [`with_reference_answers`] for a bad case file.
+pub fn answered_within(file: &Path, max_bytes: u64) -> Result<String> {
+    let text =
+        crate::scene::read_text_limited(file, max_bytes, "a case file", "--max-input-bytes")?;
+    let name = file.display().to_string();
+    with_reference_answers(&text, &name, file.parent())
+}
+
 /// `text`, a case file, with every unit input's `expect` set to the reference's answer
 /// (what `whitted coursework answers FILE` writes).
 ///

@@ -6,7 +6,6 @@
 
 use std::path::{Path, PathBuf};
 
-use super::answers::with_reference_answers;
 use super::assignment::Assignment;
 use super::class::{grade_submissions, Graded};
 use super::template::{write_project, Dependency};
@@ -70,12 +69,7 @@ pub fn new_project(
 /// # Errors
 /// A file that cannot be read or is not a case file.
 pub fn answered(file: &Path) -> Result<String> {
-    let text = std::fs::read_to_string(file).map_err(|source| Error::Read {
-        path: file.to_path_buf(),
-        source,
-    })?;
-    let name = file.display().to_string();
-    with_reference_answers(&text, &name, file.parent())
+    super::answers::answered_within(file, super::answers::MAX_CASE_FILE_BYTES)
 }
 
 /// A class graded: how each submission went, and the folder its reports are in.

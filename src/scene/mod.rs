@@ -44,7 +44,7 @@ pub use check::{
     MAX_MESH_BYTES, MAX_PIXELS, MAX_PIXELS_LIMIT, MAX_POLYGON_VERTICES, MAX_SCENE_BYTES,
     MAX_TEXTURE_PIXELS, MAX_TRIANGLES,
 };
-pub use read::{load, load_with, parse, parse_with, read_limited, read_text};
+pub use read::{load, load_with, parse, parse_with, read_limited, read_text, read_text_limited};
 
 /// The default ray budget of a pixel (`max_rays_per_pixel`): far more than any shipped
 /// scene needs (the deepest takes a few thousand), small enough that an exploding tree

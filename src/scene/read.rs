@@ -45,16 +45,25 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Scene> {
 /// [`Error::Read`] for a folder, an unreadable or too large file; [`Error::Syntax`] at the
 /// first byte that is not UTF-8.
 pub fn read_text(path: &Path, limit: u64) -> Result<String> {
+    read_text_limited(path, limit, "a scene file", "--max-scene-bytes")
+}
+
+/// [`read_text`] for any text input: `what` names it (`"a scene file"`, `"a case file"`) and
+/// `flag` is the option that raises `limit`, both for the error.
+///
+/// # Errors
+/// As [`read_text`].
+pub fn read_text_limited(path: &Path, limit: u64, what: &str, flag: &str) -> Result<String> {
     let read_error = |source| Error::Read {
         path: path.to_path_buf(),
         source,
     };
     if path.is_dir() {
-        return Err(read_error(std::io::Error::other(
-            "it is a folder, not a scene file",
-        )));
+        return Err(read_error(std::io::Error::other(format!(
+            "it is a folder, not {what}"
+        ))));
     }
-    let mut bytes = read_bounded(path, limit).map_err(read_error)?;
+    let mut bytes = read_limited(path, limit, what, flag).map_err(read_error)?;
     // A byte-order mark (some editors save UTF-8 with one) is no part of the scene.
     if bytes.starts_with("\u{feff}".as_bytes()) {
         bytes.drain(..3);
@@ -75,13 +84,9 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
 
 /// The bytes of the file at `path`, if there are at most `limit` of them: a regular file's
 /// size is checked before it is read, and no more than `limit + 1` bytes are read from
-/// anything else (a pipe, a device), so a huge or endless input costs no memory.
-fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
-    read_limited(path, limit, "a scene", "--max-scene-bytes")
-}
-
-/// What [`read_text`] reads a scene with, for any input: `what` names it (`"a scene"`) and `flag` is the option
-/// that raises its limit, both for the error.
+/// anything else (a pipe, a device), so a huge or endless input costs no memory. `what`
+/// names the input (`"a scene"`) and `flag` is the option that raises its limit, both for
+/// the error.
 ///
 /// # Errors
 /// The operating system's, or one that gives the size, the limit and the flag.
@@ -441,8 +446,13 @@ mod tests {
     fn a_file_is_read_only_within_its_limit() {
         let path = std::env::temp_dir().join(format!("whitted-read-{}.json", std::process::id()));
         std::fs::write(&path, "0123456789").unwrap();
-        assert_eq!(read_bounded(&path, 10).unwrap(), b"0123456789");
-        let error = read_bounded(&path, 9).unwrap_err().to_string();
+        assert_eq!(
+            read_limited(&path, 10, "a scene file", "--max-scene-bytes").unwrap(),
+            b"0123456789"
+        );
+        let error = read_limited(&path, 9, "a scene file", "--max-scene-bytes")
+            .unwrap_err()
+            .to_string();
         assert!(
             error.starts_with("the file is 10 bytes, more than the limit of 9 bytes"),
             "{error}"
@@ -451,7 +461,13 @@ mod tests {
         // Something that is not a file is read no further than the limit.
         #[cfg(unix)]
         {
-            let error = read_bounded(Path::new("/dev/zero"), 100).unwrap_err();
+            let error = read_limited(
+                Path::new("/dev/zero"),
+                100,
+                "a scene file",
+                "--max-scene-bytes",
+            )
+            .unwrap_err();
             assert!(error
                 .to_string()
                 .starts_with("it gives more than 100 bytes"));
