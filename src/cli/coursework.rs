@@ -41,6 +41,22 @@ pub enum CourseworkCommand {
     ///
     /// Example: whitted coursework cases --assignment sphere
     Cases(CasesArgs),
+    /// Lesson 14's gallery: each classic mistake rendered beside the reference, as
+    /// 14-NAME.png in --out, with the grader's finding printed under each name.
+    ///
+    /// Example: whitted coursework bugs -o images
+    Bugs(BugsArgs),
+}
+
+/// `whitted coursework bugs`.
+#[derive(Debug, Args)]
+pub struct BugsArgs {
+    /// The folder to write the pictures into (it must exist).
+    #[arg(short, long)]
+    pub out: PathBuf,
+    /// Only this mistake (its picture's name without `14-` and `.png`: no-offset, ...).
+    #[arg(long)]
+    pub only: Option<String>,
 }
 
 /// `whitted coursework new`.
@@ -145,6 +161,12 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             }
         }
         CourseworkCommand::Cases(cases) => crate::output::write_stdout(builtin(cases.assignment))?,
+        CourseworkCommand::Bugs(bugs) => {
+            crate::output::write_stdout(&crate::coursework::bugs::gallery::write_gallery(
+                &bugs.out,
+                bugs.only.as_deref(),
+            )?)?;
+        }
         CourseworkCommand::Grade(grade) => {
             if grade.results.is_some() && grade.submissions.len() != 1 {
                 return Err(Error::Usage("--results takes one submission".into()));

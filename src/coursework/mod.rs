@@ -79,6 +79,7 @@ pub mod answers;
 pub mod args;
 pub mod assignment;
 pub mod attribute;
+pub mod bugs;
 pub mod call;
 pub mod cases;
 pub mod catch;
