@@ -22,3 +22,5 @@ struct Answers08;
 struct Answers09;
 #[doc = include_str!("../../../lessons/answers/10-numerical-stability.md")]
 struct Answers10;
+#[doc = include_str!("../../../lessons/answers/14-a-gallery-of-student-bugs.md")]
+struct Answers14;
