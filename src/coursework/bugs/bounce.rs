@@ -1,4 +1,5 @@
-//! Mistakes in the reflected and refracted directions (slides 24-26).
+//! Mistakes in the reflected direction (slide 12's pseudocode names it) and in the
+//! refracted one (slide 26's derivation).
 
 use crate::ground::math::Vec3;
 use crate::stages::reflection::Reflection;
@@ -93,7 +94,7 @@ fn lecture_refract(d: Vec3, n: Vec3, eta: f64, ignore_tir: bool) -> Option<Vec3>
     lecture_refract_with(d, if d.dot(n) > 0.0 { -n } else { n }, eta, ignore_tir)
 }
 
-/// The lecture's refraction with the normal as given (slide 26):
+/// The lecture's refraction, the end of slide 26's derivation, with the normal as given:
 ///
 /// ```text
 /// I = −d,  k = 1 − ηr² (1 − (n · I)²)

@@ -1,4 +1,5 @@
-//! Mistakes in the intersection tests (slides 14-20) and in where a secondary ray starts.
+//! Mistakes in the ray-sphere test (its roots, `t < 0`, the sphere's normal: slide 16),
+//! the ray-polygon test (inside every edge: slide 20), and where a secondary ray starts.
 
 use crate::geometry::polygon::Polygon;
 use crate::geometry::sphere::Sphere;
@@ -8,8 +9,8 @@ use crate::ground::ray::Ray;
 use crate::stages::intersection::{PolygonIntersection, SphereIntersection};
 use crate::stages::spawning::Spawning;
 
-/// The roots of the ray-sphere quadratic, near first, as the lecture prints them
-/// (slide 15).
+/// The roots of the ray-sphere quadratic, near first (slides 15-16), with `A = d · d`
+/// where the lecture's unit `d` has 1.
 ///
 /// ```text
 /// A = d · d,  B = 2 d · (e − c),  C = |e − c|² − R²

@@ -1,4 +1,5 @@
-//! Mistakes in the recursion's weights and sum (slides 10-12).
+//! Mistakes in the recursion's weights and sum (slide 12's pseudocode: `weight * Ws`,
+//! `weight * Wt`, `color = Il + Ks Is + Kt It`).
 
 use crate::ground::math::Color;
 use crate::stages::recursion::Recursion;

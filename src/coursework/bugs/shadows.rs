@@ -1,4 +1,5 @@
-//! Mistakes in the shadow rays (slides 5 and 12).
+//! Mistakes in the shadow rays (slide 24: a shadow ray only needs to know if something is hit;
+//! partially transparent blockers are the project's addition, lesson 5).
 
 use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
