@@ -19,6 +19,7 @@ fn all() -> Vec<Figure> {
         figures::camera_axes(&camera),
         figures::polygon_edges(&polygon).expect("lesson 3's scene has a polygon"),
         figures::refraction_geometry(),
+        figures::shadow_through_glass(),
         figures::sphere_roots(&sphere).expect("lesson 2's first object is a sphere"),
     ]
 }

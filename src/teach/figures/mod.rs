@@ -1,17 +1,20 @@
 //! The drawings a lecturer makes on the board, drawn by the project from its own numbers:
 //! each figure is an SVG computed with the tracer's formulas, so that it cannot disagree
 //! with what `whitted explain` prints: the vectors of slide 26's derivation of `T` with
-//! its total internal reflection, and the roots of the ray-sphere quadratic (slides 15-16). `tests/lessons` compares each with the copy under `lessons/images/` byte for
+//! its total internal reflection, the roots of the ray-sphere quadratic (slides 15-16), and
+//! a shadow ray through a partially transparent blocker (slide 24). `tests/lessons` compares each with the copy under `lessons/images/` byte for
 //! byte.
 
 mod camera;
 mod polygon;
 mod refraction;
 mod roots;
+mod shadow;
 mod svg;
 
 pub use refraction::Boundary;
 pub use roots::Case;
+pub use shadow::ShadowPath;
 
 use crate::ground::math::Vec3;
 use crate::ground::ray::Ray;
@@ -93,4 +96,14 @@ pub fn sphere_roots(scene: &Scene) -> Option<Figure> {
         name: "02-sphere-roots.svg",
         svg: roots::figure(sphere, hit, inside, miss),
     })
+}
+
+/// Lesson 5's shadow ray from a floor point to the light through a ball in its way: glass
+/// (`Kt = 0.9`) filters it at each of its two crossings, an opaque ball stops it.
+#[must_use]
+pub fn shadow_through_glass() -> Figure {
+    Figure {
+        name: "05-shadow-through-glass.svg",
+        svg: shadow::figure(),
+    }
 }
