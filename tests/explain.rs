@@ -560,8 +560,8 @@ fn every_lesson_has_a_figure_commands_exercises_and_answers() {
         }
     }
     // Notation, the nine stages of the lecture, numerical stability, accuracy and its cost,
-    // acceleration, debugging a pixel in the browser.
-    assert_eq!(lessons, 14);
+    // acceleration, debugging a pixel in the browser, a gallery of student bugs.
+    assert_eq!(lessons, 15);
 }
 
 /// Every pixel of every shipped scene, at 16×12: no panic, only finite numbers, and the
