@@ -316,3 +316,401 @@ fn no_output_may_name_a_meshs_obj_file_or_the_nff_file_converted() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// What a file-path argument of the command line is: read, or written by the run below
+/// (`OUT` stands for the output, `INPUT` names the input it is set to).
+enum Role {
+    Input,
+    Output {
+        /// The command's arguments, `OUT` where the output goes.
+        args: &'static [&'static str],
+        /// The input `OUT` is set to, in the scratch folder.
+        input: &'static str,
+    },
+}
+
+const SMALL: [&str; 4] = ["--width", "8", "--height", "6"];
+
+/// Every file-path argument of every command, by (command, argument). The test below
+/// finds them in the command line's definition, so a new one must be added here.
+fn path_arguments() -> Vec<(&'static str, &'static str, Role)> {
+    use Role::{Input, Output};
+    vec![
+        ("render", "scene", Input),
+        (
+            "render",
+            "output",
+            Output {
+                args: &["render", "s.json", "-o", "OUT"],
+                input: "s.json",
+            },
+        ),
+        (
+            "render",
+            "stats_json",
+            Output {
+                args: &["render", "s.json", "-o", "a.png", "--stats-json", "OUT"],
+                input: "s.json",
+            },
+        ),
+        (
+            "render",
+            "tree_json",
+            Output {
+                args: &[
+                    "render",
+                    "s.json",
+                    "-o",
+                    "a.png",
+                    "--trace",
+                    "1,1",
+                    "--tree-json",
+                    "OUT",
+                ],
+                input: "s.json",
+            },
+        ),
+        (
+            "render",
+            "tree_jsonl",
+            Output {
+                args: &[
+                    "render",
+                    "s.json",
+                    "-o",
+                    "a.png",
+                    "--trace-region",
+                    "0,0,1,1",
+                    "--tree-jsonl",
+                    "OUT",
+                ],
+                input: "s.json",
+            },
+        ),
+        (
+            "render",
+            "tree_svg",
+            Output {
+                args: &[
+                    "render",
+                    "s.json",
+                    "-o",
+                    "a.png",
+                    "--trace",
+                    "1,1",
+                    "--tree-svg",
+                    "OUT",
+                ],
+                input: "s.json",
+            },
+        ),
+        (
+            "render",
+            "mark",
+            Output {
+                args: &[
+                    "render", "s.json", "-o", "a.png", "--trace", "1,1", "--mark", "OUT",
+                ],
+                input: "s.json",
+            },
+        ),
+        ("trace", "scene", Input),
+        (
+            "trace",
+            "json",
+            Output {
+                args: &["trace", "s.json", "--pixel", "1,1", "--json", "OUT"],
+                input: "s.json",
+            },
+        ),
+        (
+            "trace",
+            "svg",
+            Output {
+                args: &["trace", "s.json", "--pixel", "1,1", "--svg", "OUT"],
+                input: "s.json",
+            },
+        ),
+        (
+            "trace",
+            "html",
+            Output {
+                args: &["trace", "s.json", "--pixel", "1,1", "--html", "OUT"],
+                input: "s.json",
+            },
+        ),
+        ("explain", "scene", Input),
+        ("stages", "scene", Input),
+        (
+            "stages",
+            "output",
+            Output {
+                args: &["stages", "s.json", "-o", "OUT"],
+                input: "s.json",
+            },
+        ),
+        ("cost", "scene", Input),
+        // cost writes fixed names into its folder: a scene called cost.json is one of them.
+        (
+            "cost",
+            "out",
+            Output {
+                args: &[
+                    "cost",
+                    "c/cost.json",
+                    "--quick",
+                    "--repeat",
+                    "1",
+                    "--out",
+                    "OUT",
+                ],
+                input: "c",
+            },
+        ),
+        ("diff", "a", Input),
+        ("diff", "b", Input),
+        (
+            "diff",
+            "heat",
+            Output {
+                args: &["diff", "--images", "a.png", "b.png", "--heat", "OUT"],
+                input: "a.png",
+            },
+        ),
+        ("coursework new", "path", Input),
+        (
+            "coursework new",
+            "folder",
+            Output {
+                args: &[
+                    "coursework",
+                    "new",
+                    "OUT",
+                    "--assignment",
+                    "sphere",
+                    "--path",
+                    "repo",
+                    "--force",
+                ],
+                input: "repo",
+            },
+        ),
+        ("coursework answers", "file", Input),
+        (
+            "coursework answers",
+            "output",
+            Output {
+                args: &["coursework", "answers", "cases.json", "-o", "OUT"],
+                input: "cases.json",
+            },
+        ),
+        ("coursework grade", "submissions", Input),
+        ("coursework grade", "cases", Input),
+        ("coursework grade", "path", Input),
+        (
+            "coursework grade",
+            "out",
+            Output {
+                args: &[
+                    "coursework",
+                    "grade",
+                    "sub",
+                    "--assignment",
+                    "sphere",
+                    "--out",
+                    "OUT",
+                ],
+                input: "sub",
+            },
+        ),
+        (
+            "coursework grade",
+            "results",
+            Output {
+                args: &[
+                    "coursework",
+                    "grade",
+                    "sub",
+                    "--assignment",
+                    "sphere",
+                    "--out",
+                    "g",
+                    "--results",
+                    "OUT",
+                ],
+                input: "sub/src/lib.rs",
+            },
+        ),
+        ("accel", "scenes", Input),
+        (
+            "accel",
+            "svg",
+            Output {
+                args: &[
+                    "accel", "s.json", "--size", "8", "--runs", "1", "--svg", "OUT",
+                ],
+                input: "s.json",
+            },
+        ),
+        (
+            "accel",
+            "json",
+            Output {
+                args: &[
+                    "accel", "s.json", "--size", "8", "--runs", "1", "--json", "OUT",
+                ],
+                input: "s.json",
+            },
+        ),
+        ("serve", "scene", Input),
+        ("convert", "input", Input),
+        (
+            "convert",
+            "output",
+            Output {
+                args: &["convert", "t.nff", "-o", "OUT"],
+                input: "t.nff",
+            },
+        ),
+    ]
+}
+
+/// Every argument whose value is a path, as (command, argument id), found by walking the
+/// command line's definition.
+fn paths_in(command: &clap::Command, name: &str, found: &mut Vec<(String, String)>) {
+    for arg in command.get_arguments() {
+        if format!("{:?}", arg.get_value_parser()) == "ValueParser::path_buf" {
+            found.push((name.to_string(), arg.get_id().to_string()));
+        }
+    }
+    for sub in command.get_subcommands() {
+        let inner = format!("{name} {}", sub.get_name());
+        paths_in(sub, inner.trim(), found);
+    }
+}
+
+/// Every file and folder below `dir` with its bytes (folders as empty), to see that a
+/// refused run wrote nothing.
+fn contents(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut all = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(folder) = stack.pop() {
+        for entry in std::fs::read_dir(&folder).unwrap() {
+            let path = entry.unwrap().path();
+            let kind = std::fs::symlink_metadata(&path).unwrap().file_type();
+            if kind.is_dir() {
+                stack.push(path.clone());
+                all.push((path, Vec::new()));
+            } else if kind.is_symlink() {
+                let target = std::fs::read_link(&path).unwrap();
+                all.push((path, target.to_string_lossy().as_bytes().to_vec()));
+            } else {
+                let bytes = std::fs::read(&path).unwrap();
+                all.push((path, bytes));
+            }
+        }
+    }
+    all.sort();
+    all
+}
+
+/// The inputs the runs above read, in `dir`.
+fn inputs_for_every_command(dir: &Path) {
+    let scene = root().join("scenes/whitted-1980.json");
+    std::fs::copy(&scene, dir.join("s.json")).unwrap();
+    std::fs::create_dir_all(dir.join("c")).unwrap();
+    std::fs::copy(&scene, dir.join("c/cost.json")).unwrap();
+    std::fs::copy(root().join("scenes/spd/tetra.nff"), dir.join("t.nff")).unwrap();
+    std::fs::copy(
+        root().join("lessons/coursework/cases/sphere.json"),
+        dir.join("cases.json"),
+    )
+    .unwrap();
+    std::fs::create_dir_all(dir.join("sub/src")).unwrap();
+    std::fs::write(dir.join("sub/src/lib.rs"), "// a student's code\n").unwrap();
+    std::fs::create_dir_all(dir.join("repo")).unwrap();
+    std::fs::write(
+        dir.join("repo/Cargo.toml"),
+        "[package]\nname = \"whitted\"\n",
+    )
+    .unwrap();
+    let mut render = vec!["render", "s.json", "-o", "a.png"];
+    render.extend(SMALL);
+    let out = whitted_in(dir, &render);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    std::fs::copy(dir.join("a.png"), dir.join("b.png")).unwrap();
+}
+
+#[test]
+fn no_output_argument_of_any_command_may_name_one_of_its_inputs() {
+    let table = path_arguments();
+    let mut found = Vec::new();
+    paths_in(&whitted::cli::command(), "", &mut found);
+    let listed: Vec<(String, String)> = table
+        .iter()
+        .map(|(c, a, _)| ((*c).to_string(), (*a).to_string()))
+        .collect();
+    for path in &found {
+        assert!(
+            listed.contains(path),
+            "{path:?} takes a path: say here whether it is read or written"
+        );
+    }
+    for path in &listed {
+        assert!(found.contains(path), "{path:?} is no longer an argument");
+    }
+
+    let dir = scratch("every-output");
+    inputs_for_every_command(&dir);
+    #[cfg(unix)]
+    for name in [
+        "s.json",
+        "c",
+        "a.png",
+        "repo",
+        "cases.json",
+        "sub",
+        "sub/src/lib.rs",
+        "t.nff",
+    ] {
+        let link = format!("link-to-{}", name.replace('/', "-"));
+        std::os::unix::fs::symlink(dir.join(name), dir.join(link)).unwrap();
+    }
+    let before = contents(&dir);
+    for (command, argument, role) in &table {
+        let Role::Output { args, input } = role else {
+            continue;
+        };
+        let mut spellings = vec![(*input).to_string(), format!("./c/../{input}")];
+        if cfg!(unix) {
+            spellings.push(format!("link-to-{}", input.replace('/', "-")));
+        }
+        for spelt in &spellings {
+            let mut run: Vec<&str> = args
+                .iter()
+                .map(|a| if *a == "OUT" { spelt.as_str() } else { a })
+                .collect();
+            if ["render", "trace", "stages", "cost"].contains(command) {
+                run.extend(SMALL);
+            }
+            let out = whitted_in(&dir, &run);
+            let stderr = text(&out.stderr);
+            assert_eq!(
+                out.status.code(),
+                Some(2),
+                "{command} --{argument}: {run:?}: {stderr}"
+            );
+            assert!(
+                stderr.contains("another name")
+                    || stderr.contains("another folder")
+                    || stderr.contains("a folder of its own"),
+                "{command} --{argument}: {run:?}: {stderr}"
+            );
+            assert!(
+                contents(&dir) == before,
+                "{command} --{argument}: {run:?} wrote or changed a file"
+            );
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -1,7 +1,7 @@
 //! `whitted coursework`: a student project for an assignment, and the reference's answers
 //! for a teacher's case file.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 
@@ -29,7 +29,7 @@ pub enum CourseworkCommand {
     New(NewArgs),
     /// Fill in the reference's answer (`expect`) of every unit input of a case file.
     ///
-    /// Example: whitted coursework answers hidden/refraction.json -o hidden/refraction.json
+    /// Example: whitted coursework answers hidden/refraction.json --in-place
     Answers(AnswersArgs),
     /// Grade submissions: each one's src/lib.rs built in a project of its own (one shared
     /// target folder) and graded by its check; reports, Gradescope results and grades.csv
@@ -95,9 +95,13 @@ pub struct GradeArgs {
 pub struct AnswersArgs {
     /// The case file.
     pub file: PathBuf,
-    /// Where to write the file with the answers (default: print it).
-    #[arg(short, long)]
+    /// Where to write the file with the answers (default: print it); never the case file
+    /// itself (that is --in-place).
+    #[arg(short, long, conflicts_with = "in_place")]
     pub output: Option<PathBuf>,
+    /// Fill in the answers in the case file itself (written all at once).
+    #[arg(short, long)]
+    pub in_place: bool,
 }
 
 /// `whitted coursework cases`.
@@ -132,14 +136,30 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
                 },
                 None => repository(new.path.as_deref())?,
             };
+            if let Dependency::Path(repository) = &dependency {
+                check_not_the_repository(&new.folder, repository)?;
+            }
             let said = new_project(&new.folder, new.assignment, &dependency, new.force)?;
             if !super::QUIET.load(std::sync::atomic::Ordering::Relaxed) {
                 super::print_stderr(&said);
             }
         }
         CourseworkCommand::Answers(answers) => {
+            if let Some(path) = &answers.output {
+                super::check_not_the_input(path, &answers.file).map_err(|_| {
+                    Error::Usage(format!(
+                        "{} is the case file being read; give the output another name, or \
+                         fill in the file itself with --in-place",
+                        path.display()
+                    ))
+                })?;
+            }
             let filled = answered(&answers.file)?;
-            match &answers.output {
+            let output = answers
+                .output
+                .as_ref()
+                .or(answers.in_place.then_some(&answers.file));
+            match output {
                 Some(path) => output::atomic::write_atomic(path, filled.as_bytes())?,
                 None => crate::output::write_stdout(&filled)?,
             }
@@ -149,6 +169,7 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             if grade.results.is_some() && grade.submissions.len() != 1 {
                 return Err(Error::Usage("--results takes one submission".into()));
             }
+            check_grade_outputs(grade)?;
             let dependency = repository(grade.path.as_deref())?;
             let class = grade_class(
                 &grade.submissions,
@@ -160,6 +181,47 @@ pub fn run(args: &CourseworkArgs) -> Result<()> {
             crate::output::write_stdout(&class.table())?;
             if let Some(path) = &grade.results {
                 class.write_results(path)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a project folder that is the whitted repository it would depend on: the
+/// project's `Cargo.toml` and `src/` would replace the repository's.
+fn check_not_the_repository(folder: &Path, repository: &Path) -> Result<()> {
+    if super::same_file(folder, repository) {
+        return Err(Error::Usage(format!(
+            "{} is the whitted repository the project depends on; write the project to \
+             another folder",
+            folder.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a grading folder (`--out`) or results file (`--results`) that would write over
+/// what is graded: inside a submission or a folder of cases, or a submission's own file.
+fn check_grade_outputs(grade: &GradeArgs) -> Result<()> {
+    let inputs = grade
+        .submissions
+        .iter()
+        .map(|s| (s, "a submission"))
+        .chain(grade.cases.iter().map(|c| (c, "a folder of cases")));
+    for (input, what) in inputs {
+        let refuse = |flag: &str, output: &Path| {
+            Err(Error::Usage(format!(
+                "{flag} {} would write into {} ({what}); give {flag} a folder of its own",
+                output.display(),
+                input.display()
+            )))
+        };
+        if super::is_within(&grade.out, input) {
+            return refuse("--out", &grade.out);
+        }
+        if let Some(results) = &grade.results {
+            if super::is_within(results, input) || super::same_file(results, input) {
+                return refuse("--results", results);
             }
         }
     }

@@ -395,6 +395,35 @@ pub(crate) fn check_not_the_input(output: &std::path::Path, input: &std::path::P
     Ok(())
 }
 
+/// `path` with symbolic links and `..` resolved as far as it exists: its deepest existing
+/// ancestor made canonical, the rest (not yet created) appended as spelt.
+pub(crate) fn resolved(path: &std::path::Path) -> PathBuf {
+    let absolute = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().map_or_else(|_| path.to_path_buf(), |here| here.join(path))
+    };
+    let mut rest = Vec::new();
+    let mut existing = absolute.as_path();
+    loop {
+        if let Ok(canonical) = existing.canonicalize() {
+            return rest.iter().rev().fold(canonical, |p, name| p.join(name));
+        }
+        match (existing.parent(), existing.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                existing = parent;
+            }
+            _ => return absolute,
+        }
+    }
+}
+
+/// Whether `path` is `folder` or lies below it, once links and `..` are resolved.
+pub(crate) fn is_within(path: &std::path::Path, folder: &std::path::Path) -> bool {
+    resolved(path).starts_with(resolved(folder))
+}
+
 /// Whether two paths name the same file: the same path once symbolic links and `..` are
 /// resolved (for a file that does not exist yet, its folder's), or, for two existing files,
 /// the same device and inode (hard links).
@@ -528,6 +557,29 @@ mod tests {
             std::fs::hard_link(&file, dir.join("hard.png")).unwrap();
             assert!(same_file(&file, &dir.join("link.png")));
             assert!(same_file(&file, &dir.join("hard.png")));
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_path_below_a_folder_is_seen_through_links_and_dots() {
+        let dir = std::env::temp_dir().join(format!("whitted-within-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("sub/inner")).unwrap();
+        std::fs::create_dir_all(dir.join("other")).unwrap();
+        assert!(is_within(&dir.join("sub/inner"), &dir.join("sub")));
+        assert!(is_within(&dir.join("sub"), &dir.join("sub")));
+        assert!(is_within(
+            &dir.join("other/../sub/new/file"),
+            &dir.join("sub")
+        ));
+        assert!(!is_within(&dir.join("other"), &dir.join("sub")));
+        assert!(!is_within(&dir.join("subway"), &dir.join("sub")));
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(dir.join("sub"), dir.join("link")).unwrap();
+            assert!(is_within(&dir.join("link/inner"), &dir.join("sub")));
+            assert!(is_within(&dir.join("sub/inner"), &dir.join("link")));
         }
         std::fs::remove_dir_all(&dir).unwrap();
     }
