@@ -279,8 +279,15 @@ fn check(path: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
                     prop_assert!(!problems.is_empty());
                     for p in problems {
                         prop_assert!(p.line >= 1, "unlocated: {p}");
+                        // What the file itself says (quoted in backticks) may be `NaN`.
+                        let computed: String = p
+                            .message
+                            .split('`')
+                            .step_by(2)
+                            .collect::<Vec<_>>()
+                            .join(" ");
                         let words: Vec<&str> =
-                            p.message.split(|c: char| !c.is_alphanumeric()).collect();
+                            computed.split(|c: char| !c.is_alphanumeric()).collect();
                         prop_assert!(
                             !words.contains(&"NaN") && !words.contains(&"inf"),
                             "a computed value is not finite: {p}"
@@ -390,4 +397,104 @@ fn every_shipped_scene_survives_each_nasty_number_in_each_place() {
     }
     assert!(cases > 10_000, "{cases} cases");
     eprintln!("{cases} cases");
+}
+
+/// A small OBJ file with every kind of line the reader takes: positions, texture
+/// coordinates and normals, faces in each index form (and a negative, relative one), a
+/// quad, and the lines it skips.
+const MESH_OBJ: &str = "# a tetrahedron and a quad
+o shape
+v 0 0 0
+v 1 0 0
+v 0 1 0
+v 0 0 1
+v 2 2 0
+vt 0 0
+vt 1 0
+vt 0 1
+vn 0 0 -1
+vn 0.577 0.577 0.577
+vn -1 0 0
+g faces
+usemtl none
+s 1
+f 1 3 2
+f 1/1 2/2 4/3
+f 1//3 4//3 3//3
+f 2/2/2 3/3/2 4/1/2
+f -5 -4 -1 -3
+";
+
+#[test]
+fn mutated_obj_files_load_or_fail_at_their_line_and_render_without_nan() {
+    let dir = std::env::temp_dir().join(format!("whitted-obj-mutation-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("mesh.json");
+    let json = r#"{"camera": {"eye": [3, 2, 4], "look_at": [0.5, 0.5, 0.3], "fov_deg": 45, "width": 8, "height": 8},
+  "lights": [{"position": [4, 5, 6]}],
+  "materials": {"m": {"kd": 0.7, "ks": 0.2, "kt": 0.1, "ior": 1.5}},
+  "objects": [{"mesh": {"obj": "m.obj", "smooth": true}, "material": "m"}]}"#;
+    std::fs::write(&scene, json).unwrap();
+    let config = Config {
+        cases: 2000,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let (loaded, refused) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    let result = runner.run(&proptest::collection::vec(mutation(), 1..4), |mutations| {
+        let mut bytes = MESH_OBJ.as_bytes().to_vec();
+        for m in &mutations {
+            let current = String::from_utf8_lossy(&bytes).into_owned();
+            if current.is_empty() {
+                break;
+            }
+            bytes = apply(&current, m);
+        }
+        std::fs::write(dir.join("m.obj"), &bytes).unwrap();
+        match whitted::scene::load(&scene) {
+            Ok(_) => loaded.set(loaded.get() + 1),
+            Err(error) => {
+                // An error in the OBJ file names the file and its line, and the column or number.
+                let message = error.to_string();
+                if let Some(at) = message.split("m.obj\" line ").nth(1) {
+                    let number = |text: &str| {
+                        let digits: String =
+                            text.chars().take_while(char::is_ascii_digit).collect();
+                        digits.parse::<u64>().unwrap_or(0)
+                    };
+                    // A reading error has its column; a face whose placed numbers are
+                    // out of range names the number instead.
+                    let column_ok = at
+                        .split_once(", column ")
+                        .map_or(at.contains(": the face's "), |(_, c)| number(c) >= 1);
+                    prop_assert!(number(at) >= 1 && column_ok, "{message}");
+                    refused.set(refused.get() + 1);
+                }
+            }
+        }
+        check(&scene, json.as_bytes())
+    });
+    std::fs::remove_dir_all(&dir).unwrap();
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    // Both outcomes are common: the mutations reach the tracer and the reader's errors.
+    assert!(
+        loaded.get() > 200,
+        "only {} mutated OBJ files loaded",
+        loaded.get()
+    );
+    assert!(
+        refused.get() > 200,
+        "only {} refused at a line",
+        refused.get()
+    );
+    eprintln!(
+        "{} of 2000 mutated OBJ files loaded, {} refused at their line",
+        loaded.get(),
+        refused.get()
+    );
 }

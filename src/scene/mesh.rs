@@ -168,11 +168,12 @@ impl Faces<'_> {
             .iter()
             .map(|&p| self.placement.point(p))
             .collect();
-        if let Some(line) = self.too_large(obj, &placed) {
+        if let Some((line, what)) = self.too_large(obj, &placed) {
             check.fail(
                 format!("{}.mesh", self.at),
                 format!(
-                    "\"{}\" line {line}: a number, placed, is beyond {MAX_COORDINATE:e}",
+                    "\"{}\" line {line}: the face's {what}, beyond {MAX_COORDINATE:e} \
+                     (or not a number); expected coordinates within ±{MAX_COORDINATE:e}",
                     self.path.display()
                 ),
             );
@@ -197,17 +198,32 @@ impl Faces<'_> {
     }
 
     /// The line of the first face whose placed vertex, normal or texture coordinate is
-    /// beyond [`MAX_COORDINATE`] (or not finite once placed).
-    fn too_large(&self, obj: &Obj, placed: &[Vec3]) -> Option<u32> {
+    /// beyond [`MAX_COORDINATE`] (or not finite once placed), and which number that is.
+    fn too_large(&self, obj: &Obj, placed: &[Vec3]) -> Option<(u32, String)> {
         let bad = |v: Vec3| !v.is_finite() || v.abs().max_element() > MAX_COORDINATE;
         let bad_uv = |v: Vec2| !v.is_finite() || v.abs().max_element() > MAX_COORDINATE;
         obj.triangles.iter().find_map(|(corners, line)| {
-            let wrong = |c: &Corner| {
-                bad(placed[c.v as usize])
-                    || (c.vn != NONE && bad(obj.normals[c.vn as usize]))
-                    || (c.vt != NONE && bad_uv(obj.uvs[c.vt as usize]))
-            };
-            corners.iter().any(wrong).then_some(*line)
+            corners.iter().find_map(|c| {
+                let what = if bad(placed[c.v as usize]) {
+                    let p = placed[c.v as usize];
+                    format!(
+                        "vertex {} is ({}, {}, {}) once placed",
+                        c.v + 1,
+                        p.x,
+                        p.y,
+                        p.z
+                    )
+                } else if c.vn != NONE && bad(obj.normals[c.vn as usize]) {
+                    let n = obj.normals[c.vn as usize];
+                    format!("normal {} is ({}, {}, {})", c.vn + 1, n.x, n.y, n.z)
+                } else if c.vt != NONE && bad_uv(obj.uvs[c.vt as usize]) {
+                    let t = obj.uvs[c.vt as usize];
+                    format!("texture coordinate {} is ({}, {})", c.vt + 1, t.x, t.y)
+                } else {
+                    return None;
+                };
+                Some((*line, what))
+            })
         })
     }
 }

@@ -43,9 +43,14 @@ pub(super) struct ObjError {
     pub(super) message: String,
 }
 
-/// The byte offset of `token` in `line` as a 1-based column in characters.
+/// The place of `token` in `line` as a 1-based column in characters: where the slice
+/// lies when it is a piece of `line`, else where its text first appears (else column 1).
 fn column_of(line: &str, token: &str) -> usize {
-    let offset = token.as_ptr() as usize - line.as_ptr() as usize;
+    let offset = (token.as_ptr() as usize)
+        .checked_sub(line.as_ptr() as usize)
+        .filter(|&o| o + token.len() <= line.len() && line.is_char_boundary(o))
+        .or_else(|| line.find(token))
+        .unwrap_or(0);
     line[..offset].chars().count() + 1
 }
 
@@ -309,6 +314,8 @@ mod tests {
         let e = error("v 0 0 0\nv 1 0 0\nv 0 1 0\n  f 1 2 4\n");
         assert_eq!((e.line, e.column), (4, 3));
         assert!(e.message.contains("vertex 4 but the file has 3"), "{e:?}");
+        let e = error("v 0 0 0\n  f\n");
+        assert_eq!((e.line, e.column), (2, 3), "{e:?}");
         let e = error("v 0 0 0\nf 1 2\n");
         assert!(e.message.contains("at least 3"), "{e:?}");
         let e = error("f 1/x/2 1 1\n");
