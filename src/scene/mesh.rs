@@ -9,7 +9,7 @@ use std::path::Path;
 
 use super::check::{Checker, LoadOptions, MAX_COORDINATE};
 use super::file::MeshFile;
-use super::obj::{count_triangles, Corner, Obj, NONE};
+use super::obj::{count_triangles, Obj, NONE};
 use crate::geometry::{Shape, Triangle};
 use crate::ground::math::{Vec2, Vec3};
 
