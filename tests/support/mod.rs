@@ -79,9 +79,21 @@ pub fn try_request(
     body: Option<&str>,
     headers: &[(&str, &str)],
 ) -> std::io::Result<Answer> {
+    try_request_within(addr, (method, path), body, headers, Duration::from_secs(60))
+}
+
+/// [`try_request`] that waits up to `patience` for the answer: a guard against a hang, not
+/// a measure of speed (a browser on a machine busy with builds may take minutes).
+pub fn try_request_within(
+    addr: &str,
+    (method, path): (&str, &str),
+    body: Option<&str>,
+    headers: &[(&str, &str)],
+    patience: Duration,
+) -> std::io::Result<Answer> {
     let mut stream = TcpStream::connect(addr)?;
-    stream.set_read_timeout(Some(Duration::from_secs(60)))?;
-    stream.set_write_timeout(Some(Duration::from_secs(60)))?;
+    stream.set_read_timeout(Some(patience))?;
+    stream.set_write_timeout(Some(patience))?;
     let body = body.unwrap_or("");
     let mut head = format!(
         "{method} {path} HTTP/1.1\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n",

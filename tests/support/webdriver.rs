@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use serde_json::{json, Value};
 
-use crate::support::try_request;
+use crate::support::{try_request, try_request_within};
 
 /// Where Debian's packages put the browser and its driver (`.ci/run` installs them).
 pub const CHROMIUM: &str = "/usr/bin/chromium";
@@ -82,12 +82,12 @@ impl Driver {
             "goog:chromeOptions": {"binary": CHROMIUM, "args": args},
             "goog:loggingPrefs": {"browser": "ALL"},
         }}});
-        let answer = try_request(
+        let answer = try_request_within(
             &self.addr,
-            "POST",
-            "/session",
+            ("POST", "/session"),
             Some(&capabilities.to_string()),
             &[],
+            Duration::from_secs(300),
         )
         .expect("chromedriver answers");
         let value = answer.json()["value"].clone();
@@ -123,8 +123,17 @@ impl Session<'_> {
     fn try_command(&self, method: &str, path: &str, body: Option<Value>) -> Result<Value, String> {
         let body = body.map(|b| b.to_string());
         let path = format!("/session/{}{path}", self.id);
-        let answer = try_request(&self.driver.addr, method, &path, body.as_deref(), &[])
-            .map_err(|e| format!("{method} {path}: {e}"))?;
+        // A command waits as long as the browser needs (a page busy on a loaded machine
+        // answers late); how fast the page is, is measured by `cargo bench --bench page`.
+        let patience = Duration::from_secs(300);
+        let answer = try_request_within(
+            &self.driver.addr,
+            (method, &path),
+            body.as_deref(),
+            &[],
+            patience,
+        )
+        .map_err(|e| format!("{method} {path}: {e}"))?;
         let value = answer.json()["value"].clone();
         if answer.status == 200 {
             Ok(value)
