@@ -456,11 +456,17 @@ impl<K: Stages> Shadows for Guarded<'_, K> {
         // An infinite t_max is a search without a limit, which the tracer can run: whether
         // it is right is the grader's to say, not the guard's.
         let broken = if !is_finite3(ray.origin) {
-            Some(("origin", "a shadow ray needs a finite origin"))
+            Some(("origin", "a shadow ray needs a finite origin".to_string()))
         } else if !unit(ray.direction, 1e-9) {
-            Some(("direction", "a shadow ray's direction must be unit"))
+            Some((
+                "direction",
+                format!(
+                    "|d| = {}: the shadow ray's direction is not unit (normalise it)",
+                    ray.direction.length()
+                ),
+            ))
         } else if t_max.is_nan() || t_max <= 0.0 {
-            Some(("t_max", "a shadow ray needs a t_max > 0"))
+            Some(("t_max", "a shadow ray needs a t_max > 0".to_string()))
         } else {
             None
         };
@@ -471,13 +477,7 @@ impl<K: Stages> Shadows for Guarded<'_, K> {
             origin,
             light: light.position,
         };
-        self.broken_quantity(
-            &call,
-            quantity,
-            None,
-            &Answer::ShadowRay(answer),
-            problem.into(),
-        );
+        self.broken_quantity(&call, quantity, None, &Answer::ShadowRay(answer), problem);
         Robust.shadow_ray(origin, light)
     }
 

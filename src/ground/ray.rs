@@ -17,13 +17,13 @@ pub struct Ray {
 }
 
 impl Ray {
-    /// A ray from `origin` along `direction` (which must be unit length).
+    /// A ray from `origin` along `direction`, which the tracer expects to be unit length.
+    ///
+    /// It takes any value and checks nothing, as the struct literal does: a ray a student's
+    /// stage builds is judged by the coursework's guard, which names a direction that is
+    /// not unit instead of stopping the program.
     #[must_use]
     pub fn new(origin: Vec3, direction: Vec3) -> Self {
-        debug_assert!(
-            (direction.length() - 1.0).abs() < 1e-9,
-            "ray direction must be unit"
-        );
         Self { origin, direction }
     }
 
@@ -82,5 +82,12 @@ mod tests {
         let ray = Ray::new(Vec3::new(1.0, 2.0, 3.0), Vec3::Z);
         assert_eq!(ray.at(2.5), Vec3::new(1.0, 2.0, 5.5));
         assert_eq!(ray.at(0.0), ray.origin);
+    }
+
+    #[test]
+    fn any_direction_makes_a_ray() {
+        let ray = Ray::new(Vec3::ZERO, Vec3::new(0.0, 3.0, 4.0));
+        assert_eq!(ray.direction.length(), 5.0);
+        assert_eq!(ray.at(1.0), Vec3::new(0.0, 3.0, 4.0));
     }
 }

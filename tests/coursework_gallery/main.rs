@@ -10,6 +10,7 @@
 //! (an argument keeps only the students whose name contains it).
 
 mod correct;
+mod more;
 mod wrong;
 
 use std::process::ExitCode;
@@ -205,6 +206,10 @@ macro_rules! dispatch {
                 let $k = &wrong::Loops;
                 $body
             }
+            "shadow direction not unit" => {
+                let $k = &more::ShadowNotUnit;
+                $body
+            }
             other if other.starts_with("mutant: ") => {
                 let $k = &wrong::Mutant(wrong::Mutation::named(other));
                 $body
@@ -231,6 +236,9 @@ enum Expect {
     Ends(&'static str, Status),
     /// A unit case fails: a mutant of the reference's stages.
     FailsAUnitCase,
+    /// This scene case fails on an answer the guard would not let the tracer use: (case,
+    /// quantity, the end of the ray's path, text the finding's detail contains).
+    Guarded(&'static str, &'static str, &'static str, &'static str),
 }
 
 struct Student {
@@ -518,6 +526,21 @@ fn students() -> Vec<Student> {
             Reflection,
             Ends("straight on and grazing", Status::TimedOut),
         ),
+        s(
+            "shadow direction not unit",
+            Shadows,
+            Wrong(&[("the shadow ray", "direction", "1 of 3", "not normalised")]),
+        ),
+        s(
+            "shadow direction not unit",
+            Shadows,
+            Guarded(
+                "the lesson's shadow",
+                "direction",
+                "#2 viewing > shadow (light 0)",
+                "the shadow ray's direction is not unit",
+            ),
+        ),
     ]);
     // Each mutant of the reference's stages, graded in the assignment of its method.
     for (name, mutation) in wrong::Mutation::ALL {
@@ -615,6 +638,21 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
                     "every unit case passes: a branch of the reference that no unit case exercises"
                         .to_string(),
                 );
+            }
+        }
+        Expect::Guarded(case, quantity, at, detail) => {
+            let finding = find(case)
+                .filter(|r| r.status == Status::Failed)
+                .and_then(|r| r.finding.as_ref());
+            let shown = finding.map(|f| (&f.quantity, f.ray.as_deref(), &f.detail));
+            if !finding.is_some_and(|f| {
+                f.quantity == *quantity
+                    && f.ray.as_deref().is_some_and(|r| r.ends_with(at))
+                    && f.detail.contains(detail)
+            }) {
+                problems.push(format!(
+                    "{case}: expected {quantity} at {at} saying {detail:?}; found {shown:?}"
+                ));
             }
         }
         Expect::Ends(case, status) => {
