@@ -18,10 +18,14 @@ use crate::stages::Stages;
 
 use super::cases::Case;
 use super::finding::Status;
+use super::guard::Place;
 use super::run::{run_case, CaseResult};
 
 /// The mark of the line a child prints its result on.
 pub const RESULT_PREFIX: &str = "whitted-case-result: ";
+
+/// The mark of the lines a child prints where it is on ([`super::guard::Place`]).
+pub const PLACE_PREFIX: &str = "whitted-case-at: ";
 
 /// The most of a child's output kept (its result line is short; a student's printing need
 /// not be kept whole).
@@ -78,6 +82,15 @@ fn tail(text: &str, n: usize) -> String {
     lines[lines.len().saturating_sub(n)..].join(" | ")
 }
 
+/// The last place a child printed it was at, if any.
+fn last_place(stdout: &str) -> Option<Place> {
+    stdout
+        .lines()
+        .rev()
+        .find_map(|l| l.strip_prefix(PLACE_PREFIX))
+        .and_then(|json| serde_json::from_str(json).ok())
+}
+
 /// Runs `case` in a child process of `program` (see [`Runner::Child`]).
 #[must_use]
 pub fn run_in_child(program: &PathBuf, args: &[String], case: &Case) -> CaseResult {
@@ -120,12 +133,13 @@ pub fn run_in_child(program: &PathBuf, args: &[String], case: &Case) -> CaseResu
     let seconds = started.elapsed().as_secs_f64();
     let stdout = out.join().unwrap_or_default();
     let stderr = err.join().unwrap_or_default();
+    let at = last_place(&stdout).map_or_else(String::new, |p| p.text());
     if timed_out {
         return CaseResult::failed(
             case,
             Status::TimedOut,
             format!(
-                "did not finish within its time limit of {} s and was stopped: an endless loop?",
+                "did not finish within its time limit of {} s and was stopped (an endless loop?){at}",
                 case.time_limit.as_secs_f64()
             ),
             seconds,
@@ -151,7 +165,7 @@ pub fn run_in_child(program: &PathBuf, args: &[String], case: &Case) -> CaseResu
             CaseResult::failed(
                 case,
                 Status::Crashed,
-                format!("the process running it ended without a result ({how}){said}"),
+                format!("the process running it ended without a result ({how}){at}{said}"),
                 seconds,
             )
         }

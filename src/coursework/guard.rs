@@ -9,7 +9,8 @@
 //! tracer the reference's answer instead, so the render goes on and the grader can say
 //! exactly which call went wrong.
 
-use std::sync::Mutex;
+use std::borrow::Cow;
+use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
@@ -55,12 +56,59 @@ pub struct Violation {
     pub pixel: Option<(u32, u32)>,
 }
 
+/// Where the tracer is in a case, as far as the guard was told: the pixel, the ray being
+/// traced (its number in the pixel's tree and its path), the student's method being
+/// called, and in a unit case the input. A panic or an endless loop in the student's code
+/// is reported with it.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Place {
+    /// The pixel being traced.
+    pub pixel: Option<(u32, u32)>,
+    /// The ray being traced: `#3 viewing > reflection`, numbered as in the pixel's tree.
+    pub ray: Option<String>,
+    /// The student's method being called.
+    pub method: Option<Cow<'static, str>>,
+    /// The unit case's input being called: `input 2 of 3: reflect(d = …, n = …)`.
+    pub input: Option<String>,
+}
+
+impl Place {
+    /// The place as a report says it: ` while tracing pixel (32, 7), ray #1 viewing, in
+    /// reflect` (or ` at input 2 of 3: reflect(…)`), or the empty text when the guard was
+    /// told nothing.
+    #[must_use]
+    pub fn text(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(input) = &self.input {
+            parts.push(format!("at {input}"));
+        }
+        if let Some((x, y)) = self.pixel {
+            parts.push(format!("while tracing pixel ({x}, {y})"));
+        }
+        if let Some(ray) = &self.ray {
+            parts.push(format!("ray {ray}"));
+        }
+        if let Some(method) = &self.method {
+            parts.push(format!("in {method}"));
+        }
+        if parts.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", parts.join(", "))
+        }
+    }
+}
+
+/// A place shared between the guard and whoever watches it (the grader's child reports
+/// it when a case runs past its time limit).
+pub type SharedPlace = Arc<Mutex<Place>>;
+
 /// A student's stages, with every answer checked (see the module documentation).
 #[derive(Debug)]
 pub struct Guarded<'k, K> {
     student: &'k K,
     first: Mutex<Option<(Violation, Option<Call>)>>,
-    pixel: Mutex<Option<(u32, u32)>>,
+    place: SharedPlace,
 }
 
 fn unit(v: Vec3, tolerance: f64) -> bool {
@@ -75,24 +123,57 @@ impl<'k, K: Stages> Guarded<'k, K> {
     /// The student's stages `student` behind the guard.
     #[must_use]
     pub fn new(student: &'k K) -> Self {
+        Self::watched(student, SharedPlace::default())
+    }
+
+    /// [`Guarded::new`], keeping where the tracer is in `place`.
+    #[must_use]
+    pub fn watched(student: &'k K, place: SharedPlace) -> Self {
         Self {
             student,
             first: Mutex::new(None),
-            pixel: Mutex::new(None),
+            place,
+        }
+    }
+
+    fn update(&self, change: impl FnOnce(&mut Place)) {
+        if let Ok(mut place) = self.place.lock() {
+            change(&mut place);
         }
     }
 
     /// Tells the guard which pixel is traced next (for its report).
     pub fn set_pixel(&self, x: u32, y: u32) {
-        if let Ok(mut pixel) = self.pixel.lock() {
-            *pixel = Some((x, y));
-        }
+        self.update(|place| {
+            place.pixel = Some((x, y));
+            place.ray = None;
+        });
+    }
+
+    /// Tells the guard which ray is traced now (`#3 viewing > reflection`), or that none is.
+    pub fn set_ray(&self, ray: Option<String>) {
+        self.update(|place| place.ray = ray);
     }
 
     /// The pixel the guard was last told of.
     #[must_use]
     pub fn pixel(&self) -> Option<(u32, u32)> {
-        self.pixel.lock().ok().and_then(|p| *p)
+        self.place.lock().ok().and_then(|p| p.pixel)
+    }
+
+    /// Where the tracer was when the guard was last told.
+    #[must_use]
+    pub fn place(&self) -> Place {
+        self.place.lock().map(|p| p.clone()).unwrap_or_default()
+    }
+
+    /// Calls the student's `method` (by `call`), keeping its name in the place while it
+    /// runs; a panic leaves it there for the report.
+    fn calling<T>(&self, method: &'static str, call: impl FnOnce(&K) -> T) -> T {
+        self.update(|place| place.method = Some(Cow::Borrowed(method)));
+        let answer = call(self.student);
+        self.update(|place| place.method = None);
+        answer
     }
 
     /// The first broken promise, if any.
@@ -114,7 +195,7 @@ impl<'k, K: Stages> Guarded<'k, K> {
     }
 
     fn record(&self, violation: Violation, call: Option<Call>) {
-        let pixel = self.pixel.lock().ok().and_then(|p| *p);
+        let pixel = self.pixel();
         if let Ok(mut first) = self.first.lock() {
             if first.is_none() {
                 *first = Some((Violation { pixel, ..violation }, call));
@@ -230,7 +311,7 @@ impl<'k, K: Stages> Guarded<'k, K> {
 
 impl<K: Stages> Viewing for Guarded<'_, K> {
     fn viewing_ray(&self, camera: &Camera, sx: f64, sy: f64) -> Ray {
-        let ray = self.student.viewing_ray(camera, sx, sy);
+        let ray = self.calling("viewing_ray", |k| k.viewing_ray(camera, sx, sy));
         if is_finite3(ray.origin) && unit(ray.direction, 1e-9) {
             return ray;
         }
@@ -246,7 +327,9 @@ impl<K: Stages> Viewing for Guarded<'_, K> {
 
 impl<K: Stages> SphereIntersection for Guarded<'_, K> {
     fn intersect_sphere(&self, ray: &Ray, sphere: &Sphere, t_max: f64) -> Option<f64> {
-        let t = self.student.intersect_sphere(ray, sphere, t_max);
+        let t = self.calling("intersect_sphere", |k| {
+            k.intersect_sphere(ray, sphere, t_max)
+        });
         let call = || Call::IntersectSphere {
             ray: *ray,
             sphere: *sphere,
@@ -266,15 +349,17 @@ impl<K: Stages> SphereIntersection for Guarded<'_, K> {
         t_max: f64,
         mut crossing: impl FnMut(f64),
     ) {
-        self.student.sphere_crossings(ray, sphere, t_max, |t| {
-            if t.is_finite() && t > 0.0 {
-                crossing(t);
-            }
+        self.calling("sphere_crossings", |k| {
+            k.sphere_crossings(ray, sphere, t_max, |t| {
+                if t.is_finite() && t > 0.0 {
+                    crossing(t);
+                }
+            })
         });
     }
 
     fn sphere_normal(&self, sphere: &Sphere, p: Vec3) -> Vec3 {
-        let n = self.student.sphere_normal(sphere, p);
+        let n = self.calling("sphere_normal", |k| k.sphere_normal(sphere, p));
         if unit(n, 1e-12) {
             return n;
         }
@@ -291,7 +376,9 @@ impl<K: Stages> SphereIntersection for Guarded<'_, K> {
 
 impl<K: Stages> PolygonIntersection for Guarded<'_, K> {
     fn intersect_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<ShapeHit> {
-        let hit = self.student.intersect_polygon(ray, polygon, t_max);
+        let hit = self.calling("intersect_polygon", |k| {
+            k.intersect_polygon(ray, polygon, t_max)
+        });
         let call = || Call::IntersectPolygon {
             ray: *ray,
             polygon: polygon.clone(),
@@ -309,7 +396,9 @@ impl<K: Stages> PolygonIntersection for Guarded<'_, K> {
 // promise, the reference's (and a recorded violation) when it does not.
 impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
     fn intersect_concave_polygon(&self, ray: &Ray, polygon: &Polygon, t_max: f64) -> Option<f64> {
-        let t = self.student.intersect_concave_polygon(ray, polygon, t_max);
+        let t = self.calling("intersect_concave_polygon", |k| {
+            k.intersect_concave_polygon(ray, polygon, t_max)
+        });
         let shape = format!("{} vertices", polygon.vertices.len());
         if self.valid_shape_hit(
             "intersect_concave_polygon",
@@ -324,7 +413,9 @@ impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
     }
 
     fn intersect_cylinder(&self, ray: &Ray, cylinder: &Cylinder, t_max: f64) -> Option<f64> {
-        let t = self.student.intersect_cylinder(ray, cylinder, t_max);
+        let t = self.calling("intersect_cylinder", |k| {
+            k.intersect_cylinder(ray, cylinder, t_max)
+        });
         let shape = format!("R = {}", cylinder.radius);
         if self.valid_shape_hit("intersect_cylinder", &shape, ray, t.map(ShapeHit::at)) {
             t
@@ -340,15 +431,17 @@ impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
         t_max: f64,
         mut crossing: impl FnMut(f64),
     ) {
-        self.student.cylinder_crossings(ray, cylinder, t_max, |t| {
-            if t.is_finite() && t > 0.0 {
-                crossing(t);
-            }
+        self.calling("cylinder_crossings", |k| {
+            k.cylinder_crossings(ray, cylinder, t_max, |t| {
+                if t.is_finite() && t > 0.0 {
+                    crossing(t);
+                }
+            })
         });
     }
 
     fn intersect_cone(&self, ray: &Ray, cone: &Cone, t_max: f64) -> Option<f64> {
-        let t = self.student.intersect_cone(ray, cone, t_max);
+        let t = self.calling("intersect_cone", |k| k.intersect_cone(ray, cone, t_max));
         let shape = format!("rb = {}", cone.base_radius);
         if self.valid_shape_hit("intersect_cone", &shape, ray, t.map(ShapeHit::at)) {
             t
@@ -358,15 +451,19 @@ impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
     }
 
     fn cone_crossings(&self, ray: &Ray, cone: &Cone, t_max: f64, mut crossing: impl FnMut(f64)) {
-        self.student.cone_crossings(ray, cone, t_max, |t| {
-            if t.is_finite() && t > 0.0 {
-                crossing(t);
-            }
+        self.calling("cone_crossings", |k| {
+            k.cone_crossings(ray, cone, t_max, |t| {
+                if t.is_finite() && t > 0.0 {
+                    crossing(t);
+                }
+            })
         });
     }
 
     fn intersect_triangle(&self, ray: &Ray, triangle: &Triangle, t_max: f64) -> Option<ShapeHit> {
-        let hit = self.student.intersect_triangle(ray, triangle, t_max);
+        let hit = self.calling("intersect_triangle", |k| {
+            k.intersect_triangle(ray, triangle, t_max)
+        });
         let [p0, p1, p2] = triangle.vertices;
         let shape = format!("p0 = {}, p1 = {}, p2 = {}", v3(p0), v3(p1), v3(p2));
         if self.valid_shape_hit("intersect_triangle", &shape, ray, hit) {
@@ -377,7 +474,7 @@ impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
     }
 
     fn smooth_normal(&self, triangle: &Triangle, b: [f64; 3]) -> Vec3 {
-        let n = self.student.smooth_normal(triangle, b);
+        let n = self.calling("smooth_normal", |k| k.smooth_normal(triangle, b));
         if unit(n, 1e-12) {
             return n;
         }
@@ -395,7 +492,7 @@ impl<K: Stages> ShapeIntersection for Guarded<'_, K> {
 
 impl<K: Stages> Spawning for Guarded<'_, K> {
     fn spawn_origin(&self, surface: &SurfacePoint, direction: Vec3) -> Vec3 {
-        let origin = self.student.spawn_origin(surface, direction);
+        let origin = self.calling("spawn_origin", |k| k.spawn_origin(surface, direction));
         if is_finite3(origin) {
             return origin;
         }
@@ -414,7 +511,7 @@ impl<K: Stages> Spawning for Guarded<'_, K> {
 
 impl<K: Stages> Shading for Guarded<'_, K> {
     fn ambient(&self, ia: Color, kd: f64, color: Color) -> Color {
-        let c = self.student.ambient(ia, kd, color);
+        let c = self.calling("ambient", |k| k.ambient(ia, kd, color));
         if is_finite3(c) {
             return c;
         }
@@ -429,7 +526,7 @@ impl<K: Stages> Shading for Guarded<'_, K> {
     }
 
     fn light_intensity(&self, at: &LightAtPoint) -> Color {
-        let c = self.student.light_intensity(at);
+        let c = self.calling("light_intensity", |k| k.light_intensity(at));
         if is_finite3(c) {
             return c;
         }
@@ -445,11 +542,11 @@ impl<K: Stages> Shading for Guarded<'_, K> {
 
 impl<K: Stages> Shadows for Guarded<'_, K> {
     fn shoots_shadow_ray(&self, n: Vec3, l: Vec3) -> bool {
-        self.student.shoots_shadow_ray(n, l)
+        self.calling("shoots_shadow_ray", |k| k.shoots_shadow_ray(n, l))
     }
 
     fn shadow_ray(&self, origin: Vec3, light: &PointLight) -> Option<(Ray, f64)> {
-        let answer = self.student.shadow_ray(origin, light);
+        let answer = self.calling("shadow_ray", |k| k.shadow_ray(origin, light));
         let Some((ray, t_max)) = answer else {
             return answer;
         };
@@ -482,7 +579,7 @@ impl<K: Stages> Shadows for Guarded<'_, K> {
     }
 
     fn shadow_filter(&self, kt: f64) -> f64 {
-        let share = self.student.shadow_filter(kt);
+        let share = self.calling("shadow_filter", |k| k.shadow_filter(kt));
         if share.is_finite() && (0.0..=1.0).contains(&share) {
             return share;
         }
@@ -498,7 +595,7 @@ impl<K: Stages> Shadows for Guarded<'_, K> {
 
 impl<K: Stages> Reflection for Guarded<'_, K> {
     fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
-        let r = self.student.reflect(d, n);
+        let r = self.calling("reflect", |k| k.reflect(d, n));
         if unit(r, 1e-9) {
             return r;
         }
@@ -514,7 +611,7 @@ impl<K: Stages> Reflection for Guarded<'_, K> {
 
 impl<K: Stages> Refraction for Guarded<'_, K> {
     fn refract(&self, d: Vec3, n: Vec3, eta_i: f64, eta_t: f64) -> Option<Vec3> {
-        let t = self.student.refract(d, n, eta_i, eta_t);
+        let t = self.calling("refract", |k| k.refract(d, n, eta_i, eta_t));
         match t {
             Some(v) if !unit(v, 1e-9) => {
                 self.broken(
@@ -535,7 +632,7 @@ impl<K: Stages> Refraction for Guarded<'_, K> {
 
 impl<K: Stages> Recursion for Guarded<'_, K> {
     fn weights(&self, weight: f64, ks: f64, kt: f64) -> (f64, f64) {
-        let (ws, wt) = self.student.weights(weight, ks, kt);
+        let (ws, wt) = self.calling("weights", |k| k.weights(weight, ks, kt));
         if ws.is_finite() && wt.is_finite() && ws >= 0.0 && wt >= 0.0 {
             return (ws, wt);
         }
@@ -549,7 +646,7 @@ impl<K: Stages> Recursion for Guarded<'_, K> {
     }
 
     fn combine(&self, il: Color, ks: f64, is: Color, kt: f64, it: Color) -> Color {
-        let c = self.student.combine(il, ks, is, kt, it);
+        let c = self.calling("combine", |k| k.combine(il, ks, is, kt, it));
         if is_finite3(c) {
             return c;
         }

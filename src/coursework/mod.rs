@@ -221,7 +221,9 @@ pub fn run<K: Stages>(assignment: Assignment, stages: &K, args: &[String]) -> Re
 }
 
 /// The grader's child: runs the case `index` of `file` on `stages` and prints its result
-/// as one line, `RESULT_PREFIX` then JSON.
+/// as one line, `RESULT_PREFIX` then JSON. While the case runs, a watcher prints where it
+/// is (`PLACE_PREFIX` then JSON, each time that changes, at most ten times a second), so
+/// that a case stopped at its time limit can be told where it was.
 ///
 /// # Errors
 /// A case that cannot be read.
@@ -230,11 +232,35 @@ pub fn child_main<K: Stages>(stages: &K, file: &str, index: usize) -> Result<()>
         file: file.to_string(),
         index,
     })?;
-    let result = run_case(stages, &case);
+    let place = guard::SharedPlace::default();
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let watcher = {
+        let (place, done) = (place.clone(), done.clone());
+        std::thread::spawn(move || watch(&place, &done))
+    };
+    let result = run::run_case_watched(stages, &case, &place);
+    done.store(true, std::sync::atomic::Ordering::SeqCst);
+    let _ = watcher.join();
     let json = serde_json::to_string(&result).map_err(|e| Error::Write {
         path: "<stdout>".into(),
         message: e.to_string(),
     })?;
     println!("{}{json}", grade::RESULT_PREFIX);
     Ok(())
+}
+
+/// Prints `place` (`PLACE_PREFIX` then JSON) each time it changes, every 100 ms, until
+/// `done`.
+fn watch(place: &guard::SharedPlace, done: &std::sync::atomic::AtomicBool) {
+    let mut told = guard::Place::default();
+    while !done.load(std::sync::atomic::Ordering::SeqCst) {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        let now = place.lock().map(|p| p.clone()).unwrap_or_default();
+        if now != told {
+            if let Ok(json) = serde_json::to_string(&now) {
+                println!("{}{json}", grade::PLACE_PREFIX);
+            }
+            told = now;
+        }
+    }
 }

@@ -13,7 +13,7 @@ use super::cases::{Case, CaseKind, Visibility};
 use super::catch::{catching, hint_asking};
 use super::compare::{compare, Verdict};
 use super::finding::{Finding, Status};
-use super::guard::Guarded;
+use super::guard::{Guarded, SharedPlace};
 use super::scene_case::run_scene;
 
 /// What one case gave.
@@ -76,19 +76,28 @@ impl CaseResult {
 /// (and only the case) as [`Status::Panicked`]; there is no time limit here (the grader's
 /// child processes have one).
 pub fn run_case<K: Stages>(student: &K, case: &Case) -> CaseResult {
+    run_case_watched(student, case, &SharedPlace::default())
+}
+
+/// [`run_case`], keeping in `place` where the case is (the input called, or the pixel, ray
+/// and method), for whoever watches it run.
+pub fn run_case_watched<K: Stages>(student: &K, case: &Case, place: &SharedPlace) -> CaseResult {
     let started = Instant::now();
     let mut result = match &case.kind {
         CaseKind::Unit(inputs) => {
             let mut result = CaseResult::failed(case, Status::Passed, String::new(), 0.0);
             for (index, input) in inputs.iter().enumerate() {
                 let expected = input.expect.unwrap_or_else(|| input.call.run(&Robust));
-                let place = format!("{} of {}", index + 1, inputs.len());
+                let at = format!("{} of {}", index + 1, inputs.len());
+                if let Ok(mut place) = place.lock() {
+                    place.input = Some(format!("input {at}: {}", input.call.short()));
+                }
                 let yours = match catching(|| input.call.run(student)) {
                     Ok(yours) => yours,
                     Err(panic) => {
                         result.status = Status::Panicked;
                         result.summary =
-                            format!("your code {panic} (input {place}: {})", input.call.short());
+                            format!("your code {panic} (input {at}: {})", input.call.short());
                         break;
                     }
                 };
@@ -104,9 +113,9 @@ pub fn run_case<K: Stages>(student: &K, case: &Case) -> CaseResult {
                     Verdict::Wrong(mut wrong) => {
                         wrong.hint = hint_asking(&input.call, &yours, &expected, student);
                         result.status = Status::Failed;
-                        result.summary = format!("input {place}: the {} is wrong", wrong.quantity);
+                        result.summary = format!("input {at}: the {} is wrong", wrong.quantity);
                         result.finding = Some(Finding {
-                            input: Some(place),
+                            input: Some(at),
                             ..Finding::of_call(&input.call, &wrong)
                         });
                         break;
@@ -119,7 +128,7 @@ pub fn run_case<K: Stages>(student: &K, case: &Case) -> CaseResult {
             result
         }
         CaseKind::Scene(scene) => {
-            let guard = Guarded::new(student);
+            let guard = Guarded::watched(student, place.clone());
             match catching(|| run_scene(&guard, student, scene, &case.tolerance)) {
                 Ok(Ok(outcome)) => {
                     let mut result = CaseResult::failed(case, outcome.status, outcome.summary, 0.0);
@@ -129,9 +138,7 @@ pub fn run_case<K: Stages>(student: &K, case: &Case) -> CaseResult {
                 }
                 Ok(Err(error)) => CaseResult::failed(case, Status::Invalid, error.to_string(), 0.0),
                 Err(panic) => {
-                    let at = guard.pixel().map_or_else(String::new, |(x, y)| {
-                        format!(" while tracing pixel ({x}, {y})")
-                    });
+                    let at = guard.place().text();
                     CaseResult::failed(
                         case,
                         Status::Panicked,

@@ -47,33 +47,74 @@ pub struct SceneOutcome {
     pub notes: Vec<String>,
 }
 
-/// Counts the rays of a pixel (traced or not).
+/// Counts the rays of a pixel (traced or not), and, when it is given somewhere to say so,
+/// tells which ray is being traced: its number in the pixel's tree (rays are numbered in
+/// the order they start, as [`TreeRecorder`] numbers them) and its path.
 #[derive(Default)]
-struct Rays(u64);
+struct Rays<'t> {
+    count: u64,
+    open: Vec<(u64, String)>,
+    tell: Option<&'t dyn Fn(Option<String>)>,
+}
 
-impl Recorder for Rays {
-    fn enter(&mut self, _ray: &RayStart) {
-        self.0 += 1;
-    }
-    fn not_traced(&mut self, _ray: &RayStart, _reason: Outcome) {
-        self.0 += 1;
+impl Rays<'_> {
+    fn tell_open(&self) {
+        if let Some(tell) = self.tell {
+            tell(self.open.last().map(|(id, _)| {
+                let path: Vec<&str> = self.open.iter().map(|(_, label)| label.as_str()).collect();
+                format!("#{id} {}", path.join(" > "))
+            }));
+        }
     }
 }
 
-/// Every pixel's colour and number of rays, row by row.
+impl Recorder for Rays<'_> {
+    fn enter(&mut self, ray: &RayStart) {
+        self.count += 1;
+        if self.tell.is_some() {
+            let label = match (ray.kind, ray.light) {
+                (crate::ground::ray::RayKind::Shadow, Some(light)) => {
+                    format!("shadow (light {light})")
+                }
+                (kind, _) => kind.name().to_string(),
+            };
+            self.open.push((self.count, label));
+            self.tell_open();
+        }
+    }
+    fn leave(&mut self, _outcome: Outcome, _color: Color) {
+        if self.open.pop().is_some() {
+            self.tell_open();
+        }
+    }
+    fn not_traced(&mut self, _ray: &RayStart, _reason: Outcome) {
+        self.count += 1;
+    }
+}
+
+/// Who hears of each pixel, and of each ray, as it is traced.
+type Tell<'t> = (&'t dyn Fn(u32, u32), &'t dyn Fn(Option<String>));
+
+/// Every pixel's colour and number of rays, row by row; `tell`, when given, hears of each
+/// pixel and ray as it is traced.
 fn render<K: Stages>(
     tracer: &Tracer<'_>,
     kernels: &K,
-    guard_pixel: impl Fn(u32, u32),
+    tell: Option<Tell<'_>>,
 ) -> Vec<(Color, u64)> {
     let camera = &tracer.scene.camera;
     let mut pixels = Vec::with_capacity((camera.width * camera.height) as usize);
     for y in 0..camera.height {
         for x in 0..camera.width {
-            guard_pixel(x, y);
-            let mut rays = Rays::default();
+            if let Some((pixel, _)) = tell {
+                pixel(x, y);
+            }
+            let mut rays = Rays {
+                tell: tell.map(|(_, ray)| ray),
+                ..Rays::default()
+            };
             let color = tracer.trace_pixel_with(kernels, &ObjectList, x, y, &mut rays);
-            pixels.push((color, rays.0));
+            pixels.push((color, rays.count));
         }
     }
     pixels
@@ -358,8 +399,10 @@ pub fn run_scene<K: Stages>(
     let scene = case.load()?;
     let tracer = Tracer::new(&scene);
     let (width, height) = (scene.camera.width, scene.camera.height);
-    let reference = render(&tracer, &Robust, |_, _| {});
-    let yours = render(&tracer, guard, |x, y| guard.set_pixel(x, y));
+    let reference = render(&tracer, &Robust, None);
+    let pixel = |x, y| guard.set_pixel(x, y);
+    let ray = |ray| guard.set_ray(ray);
+    let yours = render(&tracer, guard, Some((&pixel, &ray)));
     let renders = Renders {
         tracer,
         guard,

@@ -206,6 +206,10 @@ macro_rules! dispatch {
                 let $k = &wrong::Loops;
                 $body
             }
+            "loops in a scene" => {
+                let $k = &more::LoopsInAScene;
+                $body
+            }
             "shadow direction not unit" => {
                 let $k = &more::ShadowNotUnit;
                 $body
@@ -232,8 +236,9 @@ enum Expect {
     /// These cases fail: (case, quantity, where: the ray path's end or the unit input,
     /// text the hint contains).
     Wrong(&'static [(&'static str, &'static str, &'static str, &'static str)]),
-    /// This case ends with this status, and every case has a result.
-    Ends(&'static str, Status),
+    /// These cases end with this status and a summary containing the text (the pixel, ray
+    /// and method where the student's code was), and every case has a result.
+    Ends(&'static [(&'static str, Status, &'static str)]),
     /// A unit case fails: a mutant of the reference's stages.
     FailsAUnitCase,
     /// This scene case fails on an answer the guard would not let the tracer use: (case,
@@ -520,11 +525,35 @@ fn students() -> Vec<Student> {
                 ),
             ]),
         ),
-        s("panics", Reflection, Ends("by hand", Status::Panicked)),
+        s(
+            "panics",
+            Reflection,
+            Ends(&[
+                ("by hand", Status::Panicked, "(input 1 of 2: reflect(d = "),
+                (
+                    "the lesson's mirror ball",
+                    Status::Panicked,
+                    "while tracing pixel (27, 9), ray #1 viewing, in reflect",
+                ),
+            ]),
+        ),
         s(
             "loops",
             Reflection,
-            Ends("straight on and grazing", Status::TimedOut),
+            Ends(&[(
+                "straight on and grazing",
+                Status::TimedOut,
+                "(an endless loop?) at input 2 of 3: reflect(d = (1, -1e-8, 0)",
+            )]),
+        ),
+        s(
+            "loops in a scene",
+            Reflection,
+            Ends(&[(
+                "the lesson's mirror ball",
+                Status::TimedOut,
+                "(an endless loop?) while tracing pixel (29, 9), ray #1 viewing, in reflect",
+            )]),
         ),
         s(
             "shadow direction not unit",
@@ -655,13 +684,15 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
                 ));
             }
         }
-        Expect::Ends(case, status) => {
-            if !find(case).is_some_and(|r| r.status == *status) {
-                problems.push(format!(
-                    "{case} should end {}: {:?}",
-                    status.name(),
-                    find(case).map(|r| &r.summary)
-                ));
+        Expect::Ends(ends) => {
+            for (case, status, text) in *ends {
+                if !find(case).is_some_and(|r| r.status == *status && r.summary.contains(text)) {
+                    problems.push(format!(
+                        "{case} should end {} saying {text:?}: {:?}",
+                        status.name(),
+                        find(case).map(|r| &r.summary)
+                    ));
+                }
             }
         }
     }

@@ -25,3 +25,30 @@ whitted::reference_stages!(
     Refraction,
     Recursion
 );
+
+/// Never returns for a reflection at a middling angle, which only a scene's rays meet: the
+/// time-out must name the pixel and the ray.
+pub struct LoopsInAScene;
+impl Reflection for LoopsInAScene {
+    fn reflect(&self, d: Vec3, n: Vec3) -> Vec3 {
+        let mut r = d - 2.0 * d.dot(n) * n;
+        // "Refine" a reflection between 53° and 73° from the normal until it settles: it
+        // never does.
+        while (0.3..0.6).contains(&r.dot(n)) {
+            r = (r + 0.0 * n).normalize();
+        }
+        r
+    }
+}
+
+whitted::reference_stages!(
+    LoopsInAScene: Viewing,
+    SphereIntersection,
+    PolygonIntersection,
+    ShapeIntersection,
+    Spawning,
+    Shading,
+    Shadows,
+    Refraction,
+    Recursion
+);
