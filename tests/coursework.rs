@@ -411,6 +411,49 @@ fn coursework_new_writes_a_project_and_never_over_a_students_work() {
 }
 
 #[test]
+fn coursework_new_force_never_writes_through_a_link_out_of_its_folder() {
+    let dir = scratch("new-links");
+    let (project, outside) = (dir.join("student"), dir.join("outside"));
+    std::fs::create_dir_all(&project).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::write(outside.join("precious.toml"), "kept\n").unwrap();
+    // A folder of the project and one of its files, each a link out of it.
+    std::os::unix::fs::symlink(&outside, project.join("src")).unwrap();
+    std::os::unix::fs::symlink(outside.join("precious.toml"), project.join("Cargo.toml")).unwrap();
+    let folder = project.to_str().unwrap();
+    let args = [
+        "coursework",
+        "new",
+        folder,
+        "--assignment",
+        "shadows",
+        "--force",
+    ];
+    let out = whitted(&args);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    let said = text(&out.stderr);
+    assert!(
+        said.contains("is a symbolic link to") && said.contains("out of"),
+        "{said}"
+    );
+    assert!(!outside.join("lib.rs").exists() && !outside.join("main.rs").exists());
+    assert_eq!(
+        std::fs::read_to_string(outside.join("precious.toml")).unwrap(),
+        "kept\n"
+    );
+    // Nothing was written inside either: the links are checked before any file is.
+    assert!(!project.join("README.md").exists());
+    // A link that stays inside the folder is written through.
+    std::fs::remove_file(project.join("src")).unwrap();
+    std::fs::remove_file(project.join("Cargo.toml")).unwrap();
+    std::fs::create_dir_all(project.join("code")).unwrap();
+    std::os::unix::fs::symlink(project.join("code"), project.join("src")).unwrap();
+    let out = whitted(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(project.join("code/lib.rs").is_file());
+}
+
+#[test]
 fn diff_says_whether_two_trees_agree_with_its_exit_code() {
     let dir = scratch("diff");
     let tree = |name: &str, extra: &[&str]| {

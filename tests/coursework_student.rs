@@ -223,51 +223,86 @@ fn a_new_project_builds_alone_and_scores_nothing_then_everything() {
 fn a_folder_of_submissions_and_gradescope_grade_each_one() {
     let submissions = work().join("submissions");
     let _ = std::fs::remove_dir_all(&submissions);
-    let (good, broken, empty) = (
-        submissions.join("ada"),
-        submissions.join("bob"),
-        submissions.join("cy"),
+    // Two students of one name in two sections: two ids, two results.
+    let (good, broken, empty, namesake) = (
+        submissions.join("sec1/ada"),
+        submissions.join("sec1/bob"),
+        submissions.join("sec1/cy"),
+        submissions.join("sec2/ada"),
     );
     let lib = whitted::coursework::template::lib_rs(whitted::coursework::Assignment::Refraction);
     for (folder, code) in [
         (&good, with_methods(&lib, &worked_answer("refraction"))),
         (&broken, lib.replace("Some(d)", "Some(d) +")),
+        (&namesake, lib.clone()),
     ] {
         std::fs::create_dir_all(folder.join("src")).unwrap();
         std::fs::write(folder.join("src/lib.rs"), code).unwrap();
     }
     std::fs::create_dir_all(&empty).unwrap();
     let out_dir = work().join("grades");
-    let grade = Command::new(env!("CARGO_BIN_EXE_whitted"))
-        .args(["coursework", "grade"])
-        .args([&good, &broken, &empty])
-        .args([
-            "--assignment",
-            "refraction",
-            "--out",
-            out_dir.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(grade.status.success(), "{}", text(&grade.stderr));
+    let grade = |submissions: &[&PathBuf]| {
+        Command::new(env!("CARGO_BIN_EXE_whitted"))
+            .args(["coursework", "grade"])
+            .args(submissions)
+            .args([
+                "--assignment",
+                "refraction",
+                "--out",
+                out_dir.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap()
+    };
+    let twice = grade(&[&good, &submissions.join("sec1/../sec1/ada")]);
+    assert_eq!(twice.status.code(), Some(2));
+    assert!(
+        text(&twice.stderr).contains("is given twice"),
+        "{}",
+        text(&twice.stderr)
+    );
+    let graded = grade(&[&good, &broken, &empty, &namesake]);
+    assert!(graded.status.success(), "{}", text(&graded.stderr));
     let csv = std::fs::read_to_string(out_dir.join("grades.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows[0], "name,score,max_score,passed,cases,seconds,status");
     assert!(
-        rows[1].starts_with("ada,13,13,9,9,") && rows[1].ends_with(",graded"),
+        rows[1].starts_with("sec1/ada,13,13,9,9,") && rows[1].ends_with(",graded"),
+        "{csv}"
+    );
+    // A build that fails scores 0 of every point, with the compiler's first error.
+    assert!(
+        rows[2].starts_with("sec1/bob,0,13,0,9,")
+            && rows[2].contains(",did not build: error")
+            && rows[2].contains("src/lib.rs:"),
         "{csv}"
     );
     assert!(
-        rows[2].starts_with("bob,0,0,0,0,") && rows[2].ends_with(",did not build"),
+        rows[3].starts_with("sec1/cy,0,13,0,9,") && rows[3].ends_with(",no src/lib.rs"),
         "{csv}"
     );
     assert!(
-        rows[3].starts_with("cy,0,0,0,0,") && rows[3].ends_with(",no src/lib.rs"),
+        rows[4].starts_with("sec2/ada,0,13,0,9,") && rows[4].ends_with(",graded"),
         "{csv}"
     );
-    let bob: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("bob.json")).unwrap()).unwrap();
-    assert!(bob["output"].as_str().unwrap().contains("error"), "{bob}");
+    let read = |id: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join(format!("{id}.json"))).unwrap())
+            .unwrap()
+    };
+    assert_eq!(read("sec1/ada")["score"], 13.0);
+    assert_eq!(read("sec2/ada")["score"], 0.0);
+    let bob = read("sec1/bob");
+    let said = bob["output"].as_str().unwrap();
+    assert!(
+        said.starts_with("The submission does not build: error") && said.contains("src/lib.rs:"),
+        "{bob}"
+    );
+    let tests = bob["tests"].as_array().unwrap();
+    let max: f64 = tests.iter().map(|t| t["max_score"].as_f64().unwrap()).sum();
+    assert_eq!(
+        (bob["score"].as_f64(), max, tests.len()),
+        (Some(0.0), 13.0, 9)
+    );
 
     // Gradescope: the submission and the teacher's files where run_autograder expects them.
     let gradescope = work().join("gradescope");
@@ -280,9 +315,14 @@ fn a_folder_of_submissions_and_gradescope_grade_each_one() {
         gradescope.join("submission/lib.rs"),
     )
     .unwrap();
+    // The second hidden case's answer is not the reference's, so the submission fails it,
+    // and its finding would show its inputs and answer.
     let hidden = r#"{"format": 1, "assignment": "refraction", "version": "hidden-1", "cases": [
         {"name": "a hidden case", "points": 5, "visibility": "after_due_date", "method": "refract",
-         "inputs": [{"d": [0, -1, 0], "n": [0, 1, 0], "eta_i": 1, "eta_t": 2.4}]}]}"#;
+         "inputs": [{"d": [0, -1, 0], "n": [0, 1, 0], "eta_i": 1, "eta_t": 2.4179}]},
+        {"name": "a secret case", "points": 1, "visibility": "hidden", "method": "refract",
+         "inputs": [{"d": [0.6, -0.8, 0], "n": [0, 1, 0], "eta_i": 1.7137, "eta_t": 1.3,
+                     "expect": [0.2837, -0.9589, 0]}]}]}"#;
     std::fs::write(gradescope.join("source/hidden/refraction.json"), hidden).unwrap();
     let run = Command::new(root().join("lessons/coursework/gradescope/run_autograder"))
         .env("AUTOGRADER_ROOT", &gradescope)
@@ -302,12 +342,52 @@ fn a_folder_of_submissions_and_gradescope_grade_each_one() {
     .unwrap();
     assert_eq!(results["score"], 18.0, "{results}");
     let tests = results["tests"].as_array().unwrap();
-    let last = tests.last().unwrap();
+    let [.., hidden, secret] = tests.as_slice() else {
+        panic!("{results}")
+    };
     assert_eq!(
-        (last["name"].as_str(), last["visibility"].as_str()),
+        (hidden["name"].as_str(), hidden["visibility"].as_str()),
         (Some("a hidden case"), Some("after_due_date"))
+    );
+    assert_eq!(
+        (secret["status"].as_str(), secret["visibility"].as_str()),
+        (Some("failed"), Some("hidden"))
     );
     assert!(tests
         .iter()
         .all(|t| t["max_score"].is_number() && t["output"].is_string()));
+    // What the student reads: no hidden case's file, folder, inputs or answers, anywhere;
+    // no hidden case's name outside its own test.
+    let output = results["output"].as_str().unwrap();
+    let visible: Vec<&str> = tests
+        .iter()
+        .filter(|t| t["visibility"] == "visible")
+        .map(|t| t["output"].as_str().unwrap())
+        .chain([output])
+        .collect();
+    for text in &visible {
+        for name in ["a hidden case", "a secret case"] {
+            assert!(!text.contains(name), "{name} in {text}");
+        }
+    }
+    let everything = results.to_string();
+    for secret in [
+        "hidden/",
+        "hidden-1",
+        gradescope.to_str().unwrap(),
+        "2.4179",
+        "1.7137",
+        "0.2837",
+        "0.9589",
+    ] {
+        assert!(!everything.contains(secret), "{secret} in {results}");
+    }
+    let said = secret["output"].as_str().unwrap();
+    assert!(said.contains("failed: the direction is wrong"), "{said}");
+    // The teacher's report shows it all.
+    let report = std::fs::read_to_string(out_dir.join("submission.md")).unwrap();
+    assert!(
+        report.contains("eta_t = 1.3") || report.contains("1.3"),
+        "{report}"
+    );
 }

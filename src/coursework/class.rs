@@ -4,12 +4,17 @@
 //! Gradescope's `run_autograder` grades one submission this way.
 //!
 //! ```text
-//! OUT/projects/NAME/     the project of submission NAME (its src/lib.rs is the student's)
+//! OUT/projects/ID/       the project of submission ID (its src/lib.rs is the student's)
 //! OUT/target/            the build, shared
-//! OUT/NAME.json          Gradescope's results for NAME (a build that fails scores 0)
-//! OUT/NAME.md            the report, as markdown
-//! OUT/grades.csv         name, score, max_score, cases passed, cases, seconds, status
+//! OUT/ID.json            Gradescope's results for ID (a build that fails scores 0 of all)
+//! OUT/ID.md              the report, as markdown
+//! OUT/grades.csv         id, score, max_score, cases passed, cases, seconds, status
 //! ```
+//!
+//! A submission's ID is its path relative to the folder that holds every submission given
+//! (`grade subs/*` names them by their folders' names; `grade subs/heckbert sec2/heckbert`
+//! as `subs/heckbert` and `sec2/heckbert`), so no result is written over another's; a
+//! submission given twice is refused.
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -20,22 +25,24 @@ use crate::ground::error::{Error, Result};
 use crate::output::atomic::write_atomic;
 
 use super::assignment::Assignment;
+use super::cases::Case;
+use super::commands::{cases_for, CheckOptions};
 use super::template::{package_name, write_project, Dependency};
 
 /// How one submission went.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Graded {
-    /// The submission's name (its folder's or file's).
+    /// The submission's id (its path relative to the folder of every submission given).
     pub name: String,
     /// Points earned.
     pub score: f64,
-    /// Points there were (0 when it did not build).
+    /// Points there were: every case's, also when it did not build.
     pub max_score: f64,
     /// Cases passed, and cases run.
     pub passed: (usize, usize),
     /// Building and grading, in seconds.
     pub seconds: f64,
-    /// `graded`, or `did not build`, or `no src/lib.rs`.
+    /// `graded`, or `did not build: ` and the compiler's first error, or `no src/lib.rs`.
     pub status: String,
 }
 
@@ -70,14 +77,26 @@ pub fn find_lib_rs(submission: &Path) -> Option<PathBuf> {
     None
 }
 
-/// The results file of a submission that scored nothing, saying why (Gradescope's form).
-fn zero_results(why: &str, output: &str) -> String {
-    let value = serde_json::json!({
-        "score": 0.0,
-        "output": format!("{why}\n\n{output}"),
-        "tests": [],
-    });
+/// The results file of a submission that scored nothing, saying why (Gradescope's form):
+/// every case of `cases` with score 0, so that the points there were are all there.
+fn zero_results(why: &str, output: &str, cases: &[Case]) -> String {
+    let value = super::report::not_run(cases, &format!("{why}\n\n{output}"));
     serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
+}
+
+/// The compiler's first error in cargo's output `log`: its `error` line and the line that
+/// says where (`--> src/lib.rs:12:5`), or the log's last line when there is none.
+fn first_error(log: &str) -> String {
+    let lines: Vec<&str> = log.lines().collect();
+    let Some(at) = lines.iter().position(|l| l.starts_with("error")) else {
+        return last_lines(log, 1);
+    };
+    let place = lines[at + 1..]
+        .iter()
+        .take(3)
+        .find(|l| l.trim_start().starts_with("-->"))
+        .map(|l| format!(" {}", l.trim_start().trim_start_matches("-->").trim()));
+    format!("{}{}", lines[at].trim(), place.unwrap_or_default())
 }
 
 /// The last `n` lines of `text`.
@@ -94,11 +113,73 @@ fn write_error(path: &Path, e: &std::io::Error) -> Error {
     }
 }
 
-/// The name of a submission: its folder's or file's, without an extension.
-fn submission_name(submission: &Path) -> String {
-    submission
-        .file_stem()
-        .map_or_else(|| "submission".into(), |s| s.to_string_lossy().into_owned())
+/// `path` made absolute, and its links resolved when it exists.
+fn full_path(path: &Path) -> PathBuf {
+    path.canonicalize()
+        .or_else(|_| std::path::absolute(path))
+        .unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// The deepest folder that holds every one of `paths`.
+fn common_folder(paths: &[PathBuf]) -> PathBuf {
+    let mut common: Option<PathBuf> = None;
+    for path in paths {
+        let parent = path.parent().unwrap_or(path);
+        common = Some(match common {
+            None => parent.to_path_buf(),
+            Some(c) => c
+                .components()
+                .zip(parent.components())
+                .take_while(|(a, b)| a == b)
+                .map(|(a, _)| a)
+                .collect(),
+        });
+    }
+    common.unwrap_or_default()
+}
+
+/// Each submission's id: its path relative to the deepest folder holding them all (a
+/// `.rs` file's without the extension, `/` between folders).
+///
+/// # Errors
+/// [`Error::Usage`] when a submission is given twice, or two have the same id (`x` and
+/// `x.rs`).
+pub fn submission_ids(submissions: &[PathBuf]) -> Result<Vec<String>> {
+    let full: Vec<PathBuf> = submissions.iter().map(|p| full_path(p)).collect();
+    let base = common_folder(&full);
+    let mut ids: Vec<String> = Vec::new();
+    for (i, path) in full.iter().enumerate() {
+        let relative = path.strip_prefix(&base).unwrap_or(path);
+        let relative = if relative.extension().is_some_and(|e| e == "rs") {
+            relative.with_extension("")
+        } else {
+            relative.to_path_buf()
+        };
+        let id = relative
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join("/");
+        let id = if id.is_empty() {
+            "submission".into()
+        } else {
+            id
+        };
+        if let Some(j) = ids.iter().position(|other| *other == id) {
+            let how = if full[j] == *path {
+                "is given twice"
+            } else {
+                "has the same id as another"
+            };
+            return Err(Error::Usage(format!(
+                "the submission {} {how} ({}, id {id}): give each submission once, under a name of its own",
+                submissions[i].display(),
+                submissions[j].display()
+            )));
+        }
+        ids.push(id);
+    }
+    Ok(ids)
 }
 
 /// Fills in `row` from Gradescope's results file at `results` (written by the
@@ -111,11 +192,13 @@ fn read_results(row: &mut Graded, results: &Path, stderr: &[u8]) {
         .unwrap_or_default();
     let tests = parsed["tests"].as_array().cloned().unwrap_or_default();
     row.score = parsed["score"].as_f64().unwrap_or(0.0);
-    row.max_score = tests.iter().filter_map(|t| t["max_score"].as_f64()).sum();
-    row.passed = (
-        tests.iter().filter(|t| t["status"] == "passed").count(),
-        tests.len(),
-    );
+    if !tests.is_empty() {
+        row.max_score = tests.iter().filter_map(|t| t["max_score"].as_f64()).sum();
+        row.passed = (
+            tests.iter().filter(|t| t["status"] == "passed").count(),
+            tests.len(),
+        );
+    }
     row.status = if tests.is_empty() {
         format!(
             "not graded: {}",
@@ -126,7 +209,7 @@ fn read_results(row: &mut Graded, results: &Path, stderr: &[u8]) {
     };
 }
 
-/// `grades.csv`: a line per submission (commas in a name or a status become spaces).
+/// `grades.csv`: a line per submission (commas in an id or a status become spaces).
 fn grades_csv(graded: &[Graded]) -> String {
     let mut csv = String::from("name,score,max_score,passed,cases,seconds,status\n");
     for g in graded {
@@ -150,6 +233,8 @@ fn grades_csv(graded: &[Graded]) -> String {
 struct Class<'a> {
     assignment: Assignment,
     cases: &'a [PathBuf],
+    /// Every case a submission's `check` runs (the built-in ones and the folders').
+    all_cases: Vec<Case>,
     dependency: &'a Dependency,
     out: &'a Path,
     cargo: String,
@@ -159,33 +244,36 @@ struct Class<'a> {
 impl Class<'_> {
     /// Grades one submission: finds its `lib.rs`, builds its project and runs its `check`,
     /// writing its results and report into `OUT`.
-    fn grade(&self, submission: &Path) -> Result<Graded> {
+    fn grade(&self, submission: &Path, name: &str) -> Result<Graded> {
         let started = Instant::now();
-        let name = submission_name(submission);
         let results = self.out.join(format!("{name}.json"));
+        if let Some(parent) = results.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| write_error(parent, &e))?;
+        }
         let mut row = Graded {
-            name: name.clone(),
+            name: name.to_string(),
             score: 0.0,
-            max_score: 0.0,
-            passed: (0, 0),
+            max_score: self.all_cases.iter().map(|c| c.points).sum(),
+            passed: (0, self.all_cases.len()),
             seconds: 0.0,
             status: String::new(),
         };
         let Some(lib) = find_lib_rs(submission) else {
             row.status = "no src/lib.rs".into();
-            write_atomic(
-                &results,
-                zero_results("No src/lib.rs was found in the submission.", "").as_bytes(),
-            )?;
+            let why = "No src/lib.rs was found in the submission.";
+            write_atomic(&results, zero_results(why, "", &self.all_cases).as_bytes())?;
             return Ok(row);
         };
-        let build = self.build(&name, &lib)?;
+        let build = self.build(name, &lib)?;
         if !build.status.success() {
             let log = String::from_utf8_lossy(&build.stderr);
-            row.status = "did not build".into();
+            let first = first_error(&log);
+            row.status = format!("did not build: {first}");
+            let why = format!("The submission does not build: {first}");
+            let output = last_lines(&log, 60);
             write_atomic(
                 &results,
-                zero_results("The submission does not build:", &last_lines(&log, 60)).as_bytes(),
+                zero_results(&why, &output, &self.all_cases).as_bytes(),
             )?;
             row.seconds = started.elapsed().as_secs_f64();
             return Ok(row);
@@ -244,10 +332,17 @@ pub fn grade_submissions(
     dependency: &Dependency,
     out: &Path,
 ) -> Result<Vec<Graded>> {
+    let ids = submission_ids(submissions)?;
+    let options = CheckOptions {
+        case_dirs: cases.to_vec(),
+        ..CheckOptions::default()
+    };
+    let all_cases = cases_for(assignment, &options)?.cases;
     std::fs::create_dir_all(out).map_err(|e| write_error(out, &e))?;
     let class = Class {
         assignment,
         cases,
+        all_cases,
         dependency,
         out,
         cargo: std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()),
@@ -255,8 +350,68 @@ pub fn grade_submissions(
     };
     let graded = submissions
         .iter()
-        .map(|submission| class.grade(submission))
+        .zip(&ids)
+        .map(|(submission, id)| class.grade(submission, id))
         .collect::<Result<Vec<_>>>()?;
     write_atomic(&out.join("grades.csv"), grades_csv(&graded).as_bytes())?;
     Ok(graded)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("whitted-class-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn two_submissions_of_one_name_in_two_folders_have_two_ids() {
+        let dir = scratch("ids");
+        for folder in ["subs/heckbert", "subs/ada", "sec2/heckbert"] {
+            std::fs::create_dir_all(dir.join(folder)).unwrap();
+        }
+        std::fs::write(dir.join("subs/bob.rs"), "").unwrap();
+        let ids = submission_ids(&[dir.join("subs/heckbert"), dir.join("sec2/heckbert")]).unwrap();
+        assert_eq!(ids, ["subs/heckbert", "sec2/heckbert"]);
+        // A folder of submissions names them by their own names; a file without `.rs`.
+        let ids = submission_ids(&[
+            dir.join("subs/ada"),
+            dir.join("subs/bob.rs"),
+            dir.join("subs/heckbert"),
+        ])
+        .unwrap();
+        assert_eq!(ids, ["ada", "bob", "heckbert"]);
+        assert_eq!(
+            submission_ids(&[dir.join("sec2/heckbert")]).unwrap(),
+            ["heckbert"]
+        );
+    }
+
+    #[test]
+    fn a_submission_given_twice_is_refused() {
+        let dir = scratch("twice");
+        std::fs::create_dir_all(dir.join("subs/ada")).unwrap();
+        std::fs::write(dir.join("subs/ada.rs"), "").unwrap();
+        let twice = submission_ids(&[dir.join("subs/ada"), dir.join("subs/../subs/ada")]);
+        let message = twice.unwrap_err().to_string();
+        assert!(message.contains("is given twice"), "{message}");
+        let same = submission_ids(&[dir.join("subs/ada"), dir.join("subs/ada.rs")]);
+        let message = same.unwrap_err().to_string();
+        assert!(message.contains("has the same id as another"), "{message}");
+        assert!(message.contains("id ada"), "{message}");
+    }
+
+    #[test]
+    fn the_first_error_is_the_compilers_with_its_place() {
+        let log = "   Compiling x v0.1.0\nwarning: unused\nerror[E0308]: mismatched types\n  --> src/lib.rs:12:5\n   |\nerror: aborting\n";
+        assert_eq!(
+            first_error(log),
+            "error[E0308]: mismatched types src/lib.rs:12:5"
+        );
+        assert_eq!(first_error("no errors here\nlast"), "last");
+    }
 }

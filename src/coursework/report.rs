@@ -320,33 +320,99 @@ impl Report {
 
     /// Gradescope's `results.json`: `score`, `execution_time`, `output` and one test per
     /// case with `name`, `score`, `max_score`, `status`, `output` and `visibility`.
+    ///
+    /// The student reads it: a case that is not `visible` says how it ended and which
+    /// quantity was wrong, never its inputs, answers or scene, and the top-level output names
+    /// the built-in case files only (the teacher's are counted, not named). The report of
+    /// `check` shows everything, for the teacher.
     #[must_use]
     pub fn to_gradescope(&self) -> Value {
         let tests: Vec<Value> = self
             .results
             .iter()
             .map(|r| {
-                let visibility = match r.visibility {
-                    Visibility::Visible => "visible",
-                    Visibility::Hidden => "hidden",
-                    Visibility::AfterDueDate => "after_due_date",
-                    Visibility::AfterPublished => "after_published",
+                let output = if r.visibility == Visibility::Visible {
+                    case_details(r, "", &mut Seen::default()).join("\n")
+                } else {
+                    hidden_output(r)
                 };
                 json!({
                     "name": r.name,
                     "score": r.score,
                     "max_score": r.points,
                     "status": if r.status == Status::Passed { "passed" } else { "failed" },
-                    "output": format!("{:.2} s\n{}", r.seconds, case_details(r, "", &mut Seen::default()).join("\n")),
-                    "visibility": visibility,
+                    "output": format!("{:.2} s\n{output}", r.seconds),
+                    "visibility": visibility_name(r.visibility),
                 })
             })
             .collect();
+        let builtin: Vec<String> = self
+            .files
+            .iter()
+            .filter(|(f, _)| f.starts_with("builtin:"))
+            .map(|(f, v)| format!("{f} (version {v})"))
+            .collect();
+        let others = self.files.len() - builtin.len();
+        let mut cases = format!("cases: {}", builtin.join(", "));
+        if others > 0 {
+            let _ = write!(cases, " and {others} case file(s) of the teacher's");
+        }
+        let title = format!(
+            "whitted check: {}, {}",
+            self.assignment,
+            self.assignment.title()
+        );
         json!({
             "score": self.score(),
             "execution_time": self.seconds,
-            "output": format!("{}\n{}", self.header().join("\n"), self.score_line()),
+            "output": format!("{title}\n{cases}\n{}", self.score_line()),
             "tests": tests,
         })
     }
+}
+
+/// Gradescope's name of a visibility.
+fn visibility_name(visibility: Visibility) -> &'static str {
+    match visibility {
+        Visibility::Visible => "visible",
+        Visibility::Hidden => "hidden",
+        Visibility::AfterDueDate => "after_due_date",
+        Visibility::AfterPublished => "after_published",
+    }
+}
+
+/// What a case that is not `visible` tells the student: how it ended, and the quantity that
+/// was wrong, but none of its inputs, answers or files.
+fn hidden_output(result: &CaseResult) -> String {
+    let how = match (&result.status, &result.finding) {
+        (Status::Passed, _) => "passed".to_string(),
+        (Status::Failed, Some(finding)) => format!("failed: the {} is wrong", finding.quantity),
+        (status, _) => format!("failed: {}", status.name()),
+    };
+    format!("{how} (the teacher's case: its inputs are not shown)")
+}
+
+/// Gradescope's `results.json` for a submission whose cases could not run (it does not
+/// build): score 0, `output` saying why, and every one of `cases` failed with 0 of its
+/// points and its visibility, so that the points there were are all there.
+#[must_use]
+pub fn not_run(cases: &[super::cases::Case], output: &str) -> Value {
+    let tests: Vec<Value> = cases
+        .iter()
+        .map(|c| {
+            json!({
+                "name": c.name,
+                "score": 0.0,
+                "max_score": c.points,
+                "status": "failed",
+                "output": "not run: the submission did not build",
+                "visibility": visibility_name(c.visibility),
+            })
+        })
+        .collect();
+    json!({
+        "score": 0.0,
+        "output": output,
+        "tests": tests,
+    })
 }

@@ -202,8 +202,12 @@ pub fn write_project(
             folder.display()
         )));
     }
+    let files = project_files(assignment, dependency);
+    for (relative, _) in &files {
+        no_link_out(folder, relative)?;
+    }
     let mut written = Vec::new();
-    for (relative, text) in project_files(assignment, dependency) {
+    for (relative, text) in files {
         let path = folder.join(&relative);
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent).map_err(|e| Error::Write {
@@ -215,6 +219,39 @@ pub fn write_project(
         written.push(path);
     }
     Ok(written)
+}
+
+/// Checks that writing `relative` inside `folder` follows no symbolic link out of it: each
+/// of its folders and the file itself, where they exist, are in `folder` once links are
+/// resolved.
+///
+/// # Errors
+/// [`Error::Usage`] naming the link and where it leads.
+fn no_link_out(folder: &Path, relative: &Path) -> Result<()> {
+    let Ok(inside) = folder.canonicalize() else {
+        return Ok(());
+    };
+    let mut path = folder.to_path_buf();
+    for part in relative.components() {
+        path.push(part);
+        let is_link = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink());
+        if !is_link {
+            continue;
+        }
+        let target = path.canonicalize();
+        if !target.as_ref().is_ok_and(|t| t.starts_with(&inside)) {
+            let leads = target.map_or_else(
+                |_| "nowhere that exists".to_string(),
+                |t| t.display().to_string(),
+            );
+            return Err(Error::Usage(format!(
+                "{} is a symbolic link to {leads}, out of {}: the project is not written through it (remove the link, or choose a new folder)",
+                path.display(),
+                folder.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
