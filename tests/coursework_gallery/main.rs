@@ -10,6 +10,7 @@
 //! (an argument keeps only the students whose name contains it).
 
 mod correct;
+mod more;
 mod wrong;
 
 use std::process::ExitCode;
@@ -205,6 +206,14 @@ macro_rules! dispatch {
                 let $k = &wrong::Loops;
                 $body
             }
+            "loops in a scene" => {
+                let $k = &more::LoopsInAScene;
+                $body
+            }
+            "shadow direction not unit" => {
+                let $k = &more::ShadowNotUnit;
+                $body
+            }
             other if other.starts_with("mutant: ") => {
                 let $k = &wrong::Mutant(wrong::Mutation::named(other));
                 $body
@@ -227,10 +236,14 @@ enum Expect {
     /// These cases fail: (case, quantity, where: the ray path's end or the unit input,
     /// text the hint contains).
     Wrong(&'static [(&'static str, &'static str, &'static str, &'static str)]),
-    /// This case ends with this status, and every case has a result.
-    Ends(&'static str, Status),
+    /// These cases end with this status and a summary containing the text (the pixel, ray
+    /// and method where the student's code was), and every case has a result.
+    Ends(&'static [(&'static str, Status, &'static str)]),
     /// A unit case fails: a mutant of the reference's stages.
     FailsAUnitCase,
+    /// This scene case fails on an answer the guard would not let the tracer use: (case,
+    /// quantity, the end of the ray's path, text the finding's detail contains).
+    Guarded(&'static str, &'static str, &'static str, &'static str),
 }
 
 struct Student {
@@ -512,11 +525,50 @@ fn students() -> Vec<Student> {
                 ),
             ]),
         ),
-        s("panics", Reflection, Ends("by hand", Status::Panicked)),
+        s(
+            "panics",
+            Reflection,
+            Ends(&[
+                ("by hand", Status::Panicked, "(input 1 of 2: reflect(d = "),
+                (
+                    "the lesson's mirror ball",
+                    Status::Panicked,
+                    "while tracing pixel (27, 9), ray #1 viewing, in reflect",
+                ),
+            ]),
+        ),
         s(
             "loops",
             Reflection,
-            Ends("straight on and grazing", Status::TimedOut),
+            Ends(&[(
+                "straight on and grazing",
+                Status::TimedOut,
+                "(an endless loop?) at input 2 of 3: reflect(d = (1, -1e-8, 0)",
+            )]),
+        ),
+        s(
+            "loops in a scene",
+            Reflection,
+            Ends(&[(
+                "the lesson's mirror ball",
+                Status::TimedOut,
+                "(an endless loop?) while tracing pixel (29, 9), ray #1 viewing, in reflect",
+            )]),
+        ),
+        s(
+            "shadow direction not unit",
+            Shadows,
+            Wrong(&[("the shadow ray", "direction", "1 of 3", "not normalised")]),
+        ),
+        s(
+            "shadow direction not unit",
+            Shadows,
+            Guarded(
+                "the lesson's shadow",
+                "direction",
+                "#2 viewing > shadow (light 0)",
+                "the shadow ray's direction is not unit",
+            ),
         ),
     ]);
     // Each mutant of the reference's stages, graded in the assignment of its method.
@@ -617,13 +669,30 @@ fn judge(expect: &Expect, results: &[CaseResult]) -> Vec<String> {
                 );
             }
         }
-        Expect::Ends(case, status) => {
-            if !find(case).is_some_and(|r| r.status == *status) {
+        Expect::Guarded(case, quantity, at, detail) => {
+            let finding = find(case)
+                .filter(|r| r.status == Status::Failed)
+                .and_then(|r| r.finding.as_ref());
+            let shown = finding.map(|f| (&f.quantity, f.ray.as_deref(), &f.detail));
+            if !finding.is_some_and(|f| {
+                f.quantity == *quantity
+                    && f.ray.as_deref().is_some_and(|r| r.ends_with(at))
+                    && f.detail.contains(detail)
+            }) {
                 problems.push(format!(
-                    "{case} should end {}: {:?}",
-                    status.name(),
-                    find(case).map(|r| &r.summary)
+                    "{case}: expected {quantity} at {at} saying {detail:?}; found {shown:?}"
                 ));
+            }
+        }
+        Expect::Ends(ends) => {
+            for (case, status, text) in *ends {
+                if !find(case).is_some_and(|r| r.status == *status && r.summary.contains(text)) {
+                    problems.push(format!(
+                        "{case} should end {} saying {text:?}: {:?}",
+                        status.name(),
+                        find(case).map(|r| &r.summary)
+                    ));
+                }
             }
         }
     }
