@@ -399,7 +399,7 @@ fn the_readme_limits_table_is_the_programs() {
     use whitted::scene;
     let rows = readme_limits();
     // Each flag's default, from the program's constants.
-    let flags: [(&str, u64); 10] = [
+    let flags: [(&str, u64); 11] = [
         ("--max-pixels", scene::MAX_PIXELS),
         ("--max-scene-bytes", scene::MAX_SCENE_BYTES),
         ("--max-texture-pixels", scene::MAX_TEXTURE_PIXELS),
@@ -413,6 +413,7 @@ fn the_readme_limits_table_is_the_programs() {
         ),
         ("--max-tree-rays", whitted::serve::DEFAULT_TREE_MAX_RAYS),
         ("--max-input-bytes", whitted::cli::MAX_INPUT_BYTES),
+        ("--max-runs", whitted::teach::cost::MOST_RUNS as u64),
     ];
     let fixed: [(&str, u64); 4] = [
         ("`max_depth`", u64::from(scene::MAX_DEPTH_LIMIT)),

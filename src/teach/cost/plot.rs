@@ -363,12 +363,20 @@ fn draw_labels<DB: DrawingBackend>(
         x1: xs.end - 2,
         y1: ys.end - 2,
     };
-    let markers: Vec<Marker> = rows
+    // A point at the ringed point's place keeps its labels off the ring too, whichever of
+    // two settings of equal cost the ring is on: on the rays and tests panels, where ties
+    // are exact, the labels then do not depend on which of them ran faster.
+    let ringed: Vec<(f64, f64)> = rows
         .iter()
         .zip(points)
-        .map(|(m, p)| Marker {
+        .filter(|(m, _)| m.cheapest)
+        .map(|(_, &p)| p)
+        .collect();
+    let markers: Vec<Marker> = points
+        .iter()
+        .map(|p| Marker {
             at: chart.backend_coord(p),
-            radius: if m.cheapest { RING + 1 } else { POINT },
+            radius: if ringed.contains(p) { RING + 1 } else { POINT },
         })
         .collect();
     let sizes: Vec<(i32, i32)> = rows
