@@ -363,20 +363,26 @@ fn draw_labels<DB: DrawingBackend>(
         x1: xs.end - 2,
         y1: ys.end - 2,
     };
-    // A point at the ringed point's place keeps its labels off the ring too, whichever of
-    // two settings of equal cost the ring is on: on the rays and tests panels, where ties
-    // are exact, the labels then do not depend on which of them ran faster.
-    let ringed: Vec<(f64, f64)> = rows
+    // A point under the ring keeps its label off the ring too, whichever of two settings
+    // of equal cost the ring is on: on the rays and tests panels, where such twins sit at
+    // one place, the labels then do not depend on which of them ran faster.
+    let at: Vec<(i32, i32)> = points.iter().map(|p| chart.backend_coord(p)).collect();
+    let ringed: Vec<(i32, i32)> = rows
         .iter()
-        .zip(points)
+        .zip(&at)
         .filter(|(m, _)| m.cheapest)
-        .map(|(_, &p)| p)
+        .map(|(_, &a)| a)
         .collect();
-    let markers: Vec<Marker> = points
+    let under_ring = |a: (i32, i32)| {
+        ringed
+            .iter()
+            .any(|r| (r.0 - a.0).abs() <= RING && (r.1 - a.1).abs() <= RING)
+    };
+    let markers: Vec<Marker> = at
         .iter()
-        .map(|p| Marker {
-            at: chart.backend_coord(p),
-            radius: if ringed.contains(p) { RING + 1 } else { POINT },
+        .map(|&a| Marker {
+            at: a,
+            radius: if under_ring(a) { RING + 1 } else { POINT },
         })
         .collect();
     let sizes: Vec<(i32, i32)> = rows
